@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(octrace VERSION 0.1.0 DESCRIPTION "GPU path tracer accelerated by an octree" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OCTRACE_BUILD_TESTS "Build the test suite" ON)
+option(OCTRACE_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(OCTRACE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(OCTRACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(OCTRACE_BUILD_VIEWER "Build the interactive viewer (GLFW + Dear ImGui)" ON)
+
+include(cmake/Dependencies.cmake)
+include(cmake/Warnings.cmake)
+
+add_subdirectory(src)
+if(OCTRACE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OCTRACE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(OCTRACE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+install(TARGETS octrace RUNTIME DESTINATION bin)

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs what octrace needs, builds it, and runs every test: formatting, the release
+# suite (CPU tests, GPU tests on whatever EGL gives -- Mesa's llvmpipe on machines
+# without a GPU --, shader validation, the command line end to end), then the CPU-side
+# suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Usage: scripts/test.sh            (CI runs exactly this: .ci/run)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/get-assets.sh
+jobs=$(nproc)
+
+echo "== clang-format"
+files=$(git ls-files 'src/*.cpp' 'src/*.h' 'tests/*.cpp' 'tests/*.h' 'bench/*.cpp' 'bench/*.h' 'fuzz/*.cpp' 2>/dev/null || true)
+[ -z "$files" ] || clang-format --dry-run --Werror $files
+
+echo "== release build and tests"
+cmake --preset release > /dev/null
+cmake --build --preset release -j "$jobs"
+ctest --preset release -j "$jobs"
+
+echo "== AddressSanitizer + UBSan build and CPU-side tests"
+cmake --preset asan > /dev/null
+cmake --build --preset asan -j "$jobs"
+# The equivalence proof runs a million rays per mesh in the release suite; under the
+# sanitizers a tenth of that exercises the same code paths.
+OCTRACE_EQUIVALENCE_RAYS=100000 ctest --preset asan -j "$jobs"
+echo "== all tests passed"

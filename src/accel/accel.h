@@ -1,0 +1,72 @@
+// The accelerator seam: each kind builds flat arrays on the CPU (octree or BVH nodes and
+// one shared primitive-index array) that the GPU traverses with its trace_*.glsl file and
+// the CPU with the mirror in shaders/kernels.h. "none" needs no arrays.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/math.h"
+#include "scene/gpu_scene.h"
+
+namespace ot {
+
+enum class AccelKind { None, Octree, Bvh };
+
+std::string_view accel_name(AccelKind kind);
+// "none", "octree" or "bvh"; throws ot::Error otherwise.
+AccelKind parse_accel(std::string_view name);
+
+struct AccelStats {
+  AccelKind kind = AccelKind::None;
+  std::uint64_t nodes = 0;
+  std::uint64_t leaves = 0;
+  std::uint64_t empty_leaves = 0;
+  std::uint32_t height = 0;      // depth of the deepest leaf; the root has depth 0
+  std::uint64_t references = 0;  // primitive indices over all leaves
+  std::uint64_t max_leaf = 0;
+  std::uint64_t bytes = 0;  // nodes + indices
+  double build_seconds = 0.0;
+  std::uint32_t skipped_degenerate = 0;
+};
+
+struct OctreeParams {
+  int leaf_size = 8;   // split a node holding more primitives than this...
+  int max_depth = 16;  // ...while it is shallower than this
+  int threads = 0;     // 0: all cores
+};
+
+struct BvhParams {
+  int leaf_size = 4;
+  int bins = 16;
+  int threads = 0;
+};
+
+struct AccelParams {
+  OctreeParams octree;
+  BvhParams bvh;
+};
+
+struct Accel {
+  AccelKind kind = AccelKind::None;
+  Aabb bounds;  // the octree's root box
+  std::vector<gpu::OctreeNode> octree_nodes;
+  std::vector<gpu::BvhNode> bvh_nodes;
+  std::vector<std::uint32_t> prim_indices;
+  AccelStats stats;
+};
+
+inline constexpr int kOctreeMaxDepth = 24;
+
+// How far both builders widen the boxes they test against: rounding in a ray-triangle
+// test can accept a hit an ulp or so outside the triangle's exact bounds (a ray aimed at
+// a vertex), and the traversal's box tests must not lose such a hit. Relative to the
+// scene's size and to how far it lies from the origin.
+float accel_margin(const Aabb& scene_bounds);
+
+Accel build_octree(const GpuScene& scene, const OctreeParams& params);
+Accel build_bvh(const GpuScene& scene, const BvhParams& params);
+Accel build_accel(AccelKind kind, const GpuScene& scene, const AccelParams& params = {});
+
+}  // namespace ot

@@ -1,0 +1,221 @@
+// Octree build (thesis ch. 3): the root is the scene's bounding box; a node holding more
+// than leaf_size primitives (and shallower than max_depth) splits into 8 equal children,
+// and only the parent's primitives are tested against them, exactly (overlap.h) against
+// child boxes widened by a small margin, so that rounding in the traversal can never
+// lose a primitive. Interior nodes keep no primitive lists. The top two levels are built
+// first; their 64 subtrees are built on all cores and appended in order.
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "accel/accel.h"
+#include "accel/overlap.h"
+
+namespace ot {
+namespace {
+
+constexpr int kTaskDepth = 2;
+constexpr std::size_t kMaxNodes = std::size_t(1) << 27;
+
+struct Subtree {
+  std::vector<gpu::OctreeNode> nodes{gpu::OctreeNode{0u, 0u}};
+  std::vector<std::uint32_t> indices;
+};
+
+struct Task {
+  std::size_t slot;
+  Aabb box;
+  std::vector<std::uint32_t> prims;
+};
+
+Aabb child_box(const Aabb& box, unsigned c) {
+  vec3 mid = box.center();
+  Aabb b;
+  b.min = vec3(c & 4u ? mid.x : box.min.x, c & 2u ? mid.y : box.min.y, c & 1u ? mid.z : box.min.z);
+  b.max = vec3(c & 4u ? box.max.x : mid.x, c & 2u ? box.max.y : mid.y, c & 1u ? box.max.z : mid.z);
+  return b;
+}
+
+class OctreeBuilder {
+public:
+  OctreeBuilder(const GpuScene& scene, const OctreeParams& params) : scene_(scene), params_(params) {}
+
+  Accel build() {
+    Accel accel;
+    accel.kind = AccelKind::Octree;
+    std::vector<std::uint32_t> prims = collect_prims(accel);
+    Subtree top;
+    std::vector<Task> tasks;
+    build_node(top, 0, accel.bounds, prims, 0, &tasks);
+    std::vector<Subtree> subtrees(tasks.size());
+    run_tasks(tasks, subtrees);
+    for (std::size_t i = 0; i < tasks.size(); ++i) append(top, tasks[i].slot, subtrees[i]);
+    accel.octree_nodes = std::move(top.nodes);
+    accel.prim_indices = std::move(top.indices);
+    return accel;
+  }
+
+private:
+  // The valid primitives, their boxes, the root box and the margin.
+  std::vector<std::uint32_t> collect_prims(Accel& accel) {
+    std::vector<std::uint32_t> prims;
+    boxes_.resize(scene_.prim_count());
+    Aabb bounds;
+    for (std::uint32_t i = 0; i < scene_.prim_count(); ++i) {
+      if (!scene_.valid_prim(i)) continue;
+      boxes_[i] = scene_.prim_bounds(i);
+      bounds.grow(boxes_[i]);
+      prims.push_back(i);
+    }
+    accel.stats.skipped_degenerate = scene_.prim_count() - static_cast<std::uint32_t>(prims.size());
+    if (prims.empty()) bounds = {vec3(0.0f), vec3(0.0f)};
+    margin_ = accel_margin(bounds);
+    accel.bounds = {bounds.min - vec3(2.0f * margin_), bounds.max + vec3(2.0f * margin_)};
+    return prims;
+  }
+
+  bool overlaps(std::uint32_t prim, const Aabb& cell) const {
+    if (prim >= scene_.triangles.size()) {
+      const gpu::Sphere& s = scene_.spheres[prim - scene_.triangles.size()];
+      return sphere_overlaps_box(s.center, s.radius, cell);
+    }
+    const gpu::Triangle& t = scene_.triangles[prim];
+    return triangle_overlaps_box(t.v0, t.v0 + t.e1, t.v0 + t.e2, cell);
+  }
+
+  // Distributes a node's primitives over its children. A primitive whose box reaches only
+  // one child's half on every axis belongs to that child alone; others are tested exactly.
+  void split(const Aabb& box, const std::vector<std::uint32_t>& prims,
+             std::array<std::vector<std::uint32_t>, 8>& out) const {
+    const vec3 mid = box.center();
+    for (std::uint32_t prim : prims) {
+      const Aabb& b = boxes_[prim];
+      glm::uvec3 lo, hi;
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = b.min[k] <= mid[k] + margin_ ? 0u : 1u;
+        hi[k] = b.max[k] >= mid[k] - margin_ ? 1u : 0u;
+      }
+      if (lo == hi) {
+        out[lo.x * 4u + lo.y * 2u + lo.z].push_back(prim);
+        continue;
+      }
+      for (unsigned x = lo.x; x <= hi.x; ++x) {
+        for (unsigned y = lo.y; y <= hi.y; ++y) {
+          for (unsigned z = lo.z; z <= hi.z; ++z) {
+            unsigned c = x * 4u + y * 2u + z;
+            Aabb cell = child_box(box, c);
+            cell.min -= vec3(margin_);
+            cell.max += vec3(margin_);
+            if (overlaps(prim, cell)) out[c].push_back(prim);
+          }
+        }
+      }
+    }
+  }
+
+  void make_leaf(Subtree& st, std::size_t slot, const std::vector<std::uint32_t>& prims) const {
+    st.nodes[slot] = {static_cast<std::uint32_t>(st.indices.size()), static_cast<std::uint32_t>(prims.size())};
+    st.indices.insert(st.indices.end(), prims.begin(), prims.end());
+  }
+
+  void build_node(Subtree& st, std::size_t slot, const Aabb& box, std::vector<std::uint32_t>& prims, int depth,
+                  std::vector<Task>* tasks) {
+    if (prims.size() <= static_cast<std::size_t>(params_.leaf_size) || depth >= params_.max_depth ||
+        node_count_.load(std::memory_order_relaxed) > kMaxNodes) {
+      make_leaf(st, slot, prims);
+      return;
+    }
+    if (tasks && depth == kTaskDepth) {
+      tasks->push_back({slot, box, std::move(prims)});
+      return;
+    }
+    std::array<std::vector<std::uint32_t>, 8> children;
+    split(box, prims, children);
+    std::size_t total = 0;
+    for (const auto& c : children) total += c.size();
+    // Splitting that copies (nearly) every primitive into every child does not help.
+    if (total > 4 * prims.size()) {
+      make_leaf(st, slot, prims);
+      return;
+    }
+    std::vector<std::uint32_t>().swap(prims);
+    const auto base = static_cast<std::uint32_t>(st.nodes.size());
+    st.nodes.resize(base + 8);
+    node_count_.fetch_add(8, std::memory_order_relaxed);
+    std::uint32_t mask = 0;
+    for (unsigned c = 0; c < 8; ++c) mask |= children[c].empty() ? 0u : 1u << c;
+    st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask};
+    for (unsigned c = 0; c < 8; ++c) build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks);
+  }
+
+  void run_tasks(std::vector<Task>& tasks, std::vector<Subtree>& out) {
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      for (std::size_t i = next++; i < tasks.size(); i = next++) {
+        build_node(out[i], 0, tasks[i].box, tasks[i].prims, kTaskDepth, nullptr);
+      }
+    };
+    unsigned n = params_.threads > 0 ? static_cast<unsigned>(params_.threads)
+                                     : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> threads;
+    for (unsigned i = 1; i < n; ++i) threads.emplace_back(worker);
+    worker();
+    for (auto& t : threads) t.join();
+  }
+
+  // Appends a subtree built with its root at local slot 0 so that its root lands in `slot`.
+  static void append(Subtree& top, std::size_t slot, const Subtree& sub) {
+    const auto node_base = static_cast<std::uint32_t>(top.nodes.size()) - 1u;
+    const auto index_base = static_cast<std::uint32_t>(top.indices.size());
+    auto remap = [&](gpu::OctreeNode n) {
+      n.first += n.count >= OT_OCTREE_INTERIOR ? node_base : index_base;
+      return n;
+    };
+    top.nodes[slot] = remap(sub.nodes[0]);
+    for (std::size_t i = 1; i < sub.nodes.size(); ++i) top.nodes.push_back(remap(sub.nodes[i]));
+    top.indices.insert(top.indices.end(), sub.indices.begin(), sub.indices.end());
+  }
+
+  const GpuScene& scene_;
+  const OctreeParams& params_;
+  std::vector<Aabb> boxes_;
+  float margin_ = 0.0f;
+  std::atomic<std::size_t> node_count_{1};
+};
+
+void fill_octree_stats(Accel& accel) {
+  AccelStats& s = accel.stats;
+  const auto& nodes = accel.octree_nodes;
+  std::vector<std::uint32_t> depth(nodes.size(), 0);
+  s.nodes = nodes.size();
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const gpu::OctreeNode& n = nodes[i];
+    if (n.count >= OT_OCTREE_INTERIOR) {
+      for (unsigned c = 0; c < 8; ++c) depth[n.first + c] = depth[i] + 1;
+      continue;
+    }
+    ++s.leaves;
+    s.empty_leaves += n.count == 0;
+    s.references += n.count;
+    s.max_leaf = std::max<std::uint64_t>(s.max_leaf, n.count);
+    s.height = std::max(s.height, depth[i]);
+  }
+  s.bytes = nodes.size() * sizeof(gpu::OctreeNode) + accel.prim_indices.size() * sizeof(std::uint32_t);
+}
+
+}  // namespace
+
+Accel build_octree(const GpuScene& scene, const OctreeParams& params) {
+  auto start = std::chrono::steady_clock::now();
+  OctreeParams p = params;
+  p.max_depth = std::clamp(p.max_depth, 0, kOctreeMaxDepth);
+  p.leaf_size = std::max(p.leaf_size, 1);
+  Accel accel = OctreeBuilder(scene, p).build();
+  accel.stats.kind = AccelKind::Octree;
+  fill_octree_stats(accel);
+  accel.stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return accel;
+}
+
+}  // namespace ot

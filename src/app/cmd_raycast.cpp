@@ -1,0 +1,104 @@
+// octrace raycast SCENE.json: traces a fixed, seeded set of rays with one or more
+// accelerators, without shading, and reports rays per second (traversal alone).
+#include <fmt/format.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "accel/cpu_trace.h"
+#include "accel/ray_sets.h"
+#include "app/commands.h"
+#include "app/options.h"
+#include "core/error.h"
+#include "gpu/context.h"
+#include "render/raycaster.h"
+
+namespace ot::app {
+namespace {
+
+struct RaycastFlags {
+  std::string scene;
+  std::string rays = "primary";
+  std::vector<std::string> accels{"octree"};
+  std::size_t count = 1 << 20;
+  int width = 0, height = 0;
+  std::uint32_t seed = 1;
+  int repeat = 3;
+  bool cpu = false;
+  bool json = false;
+  AccelFlags accel_flags;
+};
+
+double cpu_cast(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& rays, std::uint64_t& hits) {
+  auto start = std::chrono::steady_clock::now();
+  hits = 0;
+  for (const gpu::RayQuery& r : rays) hits += tracer.closest(r).prim != OT_NO_PRIM;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::function<int()> add_raycast_command(CLI::App& c) {
+  auto f = std::make_shared<RaycastFlags>();
+  c.add_option("scene", f->scene, "Scene file (JSON)")->required();
+  c.add_option("--rays", f->rays, "primary (camera rays) or diffuse (from random surface points)")
+      ->capture_default_str();
+  c.add_option("--accel", f->accels, "Accelerators to compare: none, octree, bvh (repeatable)")->capture_default_str();
+  c.add_option("--count", f->count, "Number of diffuse rays")->check(CLI::Range(1, 1 << 26))->capture_default_str();
+  c.add_option("--width", f->width, "Image width for primary rays (default: the scene's)")->check(CLI::Range(1, 32768));
+  c.add_option("--height", f->height, "Image height for primary rays")->check(CLI::Range(1, 32768));
+  c.add_option("--seed", f->seed, "Seed of the ray set")->capture_default_str();
+  c.add_option("--repeat", f->repeat, "Timed repetitions (the mean is reported)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  c.add_flag("--cpu", f->cpu, "Also trace on the CPU (the shared traversal code, one thread)");
+  c.add_flag("--json", f->json, "Print JSON");
+  add_accel_flags(c, f->accel_flags);
+  return [f] {
+    if (f->rays != "primary" && f->rays != "diffuse") {
+      throw Error("--rays", fmt::format("unknown ray set \"{}\" (expected primary or diffuse)", f->rays));
+    }
+    Scene scene = load_scene(f->scene);
+    GpuScene gpu = build_gpu_scene(scene);
+    int w = f->width > 0 ? f->width : scene.render.width, h = f->height > 0 ? f->height : scene.render.height;
+    std::vector<gpu::RayQuery> rays =
+        f->rays == "primary" ? make_primary_rays(scene, gpu, w, h, f->seed) : make_diffuse_rays(gpu, f->count, f->seed);
+    gpu::HeadlessContext context;
+    nlohmann::ordered_json out;
+    out["scene"] = f->scene;
+    out["rays"] = f->rays;
+    out["count"] = rays.size();
+    out["renderer"] = context.info().renderer;
+    for (const std::string& name : f->accels) {
+      AccelKind kind = parse_accel(name);
+      Accel accel = build_accel(kind, gpu, f->accel_flags.params());
+      RayCaster caster(context.info(), gpu, accel);
+      RaycastResult r = caster.cast(rays, false, f->repeat);
+      nlohmann::ordered_json j;
+      j["accel"] = name;
+      j["seconds"] = r.seconds;
+      j["rays_per_second"] = static_cast<double>(rays.size()) / r.seconds;
+      j["rays_hit"] = r.rays_hit;
+      j["build_seconds"] = accel.stats.build_seconds;
+      j["accel_bytes"] = accel.stats.bytes;
+      if (f->cpu) {
+        std::uint64_t hits = 0;
+        double s = cpu_cast(CpuTracer(gpu, accel), rays, hits);
+        j["cpu_rays_per_second"] = static_cast<double>(rays.size()) / s;
+        j["cpu_rays_hit"] = hits;
+      }
+      if (!f->json) {
+        std::printf(
+            "%-7s %12.3f Mrays/s  (%zu rays, %llu hit, %.3f s)%s\n", name.c_str(),
+            static_cast<double>(rays.size()) / r.seconds / 1e6, rays.size(),
+            static_cast<unsigned long long>(r.rays_hit), r.seconds,
+            f->cpu ? fmt::format("  cpu {:.3f} Mrays/s", j["cpu_rays_per_second"].get<double>() / 1e6).c_str() : "");
+      }
+      out["results"].push_back(j);
+    }
+    if (f->json) std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  };
+}
+
+}  // namespace ot::app

@@ -1,0 +1,89 @@
+// octrace render SCENE.json: headless rendering (see render/render_job.h).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+
+#include "app/commands.h"
+#include "app/options.h"
+#include "app/progress.h"
+#include "render/render_job.h"
+
+namespace ot::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) {
+  if (g_stop.exchange(true)) _exit(130);  // a second Ctrl-C does not wait
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct RenderFlags {
+  RenderJob job;
+  std::string accel = "octree", tonemap = "clamp";
+  int spp = 0, width = 0, height = 0, max_depth = -1;
+  long long seed = -1;
+  bool quiet = false;
+  AccelFlags accel_flags;
+};
+
+}  // namespace
+
+std::function<int()> add_render_command(CLI::App& c) {
+  auto f = std::make_shared<RenderFlags>();
+  c.add_option("scene", f->job.scene, "Scene file (JSON)")->required();
+  c.add_option("--out,-o", f->job.out, "Output image: .png (tone mapped), .exr or .pfm (linear)")
+      ->capture_default_str();
+  c.add_option("--spp", f->spp, "Samples per pixel (overrides the scene)")->check(CLI::Range(1, 1 << 24));
+  c.add_option("--width", f->width, "Image width")->check(CLI::Range(1, 32768));
+  c.add_option("--height", f->height, "Image height")->check(CLI::Range(1, 32768));
+  c.add_option("--max-depth", f->max_depth, "Most bounces after the camera ray")->check(CLI::Range(0, 1024));
+  c.add_option("--seed", f->seed, "Random seed")->check(CLI::Range(0ll, 4294967295ll));
+  c.add_option("--accel", f->accel, "Accelerator: none, octree or bvh")->capture_default_str();
+  c.add_option("--tile", f->job.tile, "Tile edge in pixels (one dispatch per tile)")
+      ->check(CLI::Range(8, 16384))
+      ->capture_default_str();
+  c.add_option("--tonemap", f->tonemap, "PNG tone mapping: clamp, aces or reinhard")->capture_default_str();
+  c.add_option("--exposure", f->job.exposure, "Exposure in EV stops (PNG)")->check(CLI::Range(-64.0, 64.0));
+  c.add_option("--stats", f->job.stats, "Write statistics as JSON to this file");
+  c.add_option("--checkpoint", f->job.checkpoint, "Checkpoint file (default: the output path + .ckpt)");
+  c.add_option("--resume", f->job.resume, "Continue the render saved in this checkpoint");
+  c.add_flag("--debug-gl", f->job.debug_gl, "Report OpenGL errors through KHR_debug");
+  c.add_flag("--quiet,-q", f->quiet, "No progress output");
+  add_accel_flags(c, f->accel_flags);
+  return [f] {
+    RenderJob job = f->job;
+    job.accel = parse_accel(f->accel);
+    job.tonemap = parse_tonemap(f->tonemap);
+    job.accel_params = f->accel_flags.params();
+    if (f->spp > 0) job.spp = f->spp;
+    if (f->width > 0) job.width = f->width;
+    if (f->height > 0) job.height = f->height;
+    if (f->max_depth >= 0) job.max_depth = f->max_depth;
+    if (f->seed >= 0) job.seed = static_cast<std::uint32_t>(f->seed);
+    install_stop_handlers();
+    Progress progress("render", !f->quiet);
+    RenderReport report = run_render_job(
+        job, g_stop, [&](int done, int total, double s, std::uint64_t hits) { progress.update(done, total, s, hits); });
+    progress.finish();
+    if (!f->quiet) {
+      std::fprintf(stderr, "%s: %d spp in %s, %srays/s (%s, %s)%s\n", job.out.c_str(), report.spp,
+                   format_duration(report.seconds).c_str(), format_rate(report.rays_per_second()).c_str(),
+                   std::string(accel_name(report.accel.kind)).c_str(), report.renderer.c_str(),
+                   report.interrupted ? "; interrupted, checkpoint written" : "");
+    }
+    return report.interrupted ? 130 : 0;
+  };
+}
+
+}  // namespace ot::app

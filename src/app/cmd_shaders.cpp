@@ -1,0 +1,42 @@
+// octrace shaders [--dump DIR]: lists the embedded shader files; with --dump, writes every
+// program variant as the driver receives it (includes resolved, defines set), e.g. for
+// glslangValidator (tests/validate_shaders.sh does that).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "gpu/shader_source.h"
+
+namespace ot::app {
+
+std::function<int()> add_shaders_command(CLI::App& c) {
+  auto dir = std::make_shared<std::string>();
+  c.add_option("--dump", *dir, "Write each program variant, expanded, into this folder");
+  return [dir] {
+    if (dir->empty()) {
+      for (const gpu::EmbeddedShader& s : gpu::embedded_shaders()) std::printf("%s\n", s.name);
+      return 0;
+    }
+    std::filesystem::create_directories(*dir);
+    const std::pair<const char*, gpu::Defines> accels[] = {
+        {"none", {{"OT_ACCEL_NONE", "1"}}},
+        {"octree", {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}}},
+        {"bvh", {{"OT_ACCEL_BVH", "1"}}},
+    };
+    for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
+      for (const auto& [accel, defines] : accels) {
+        std::string stem = std::filesystem::path(program).stem().string();
+        std::filesystem::path out = std::filesystem::path(*dir) / fmt::format("{}_{}.comp", stem, accel);
+        std::ofstream(out) << gpu::expand_shader(program, defines).text;
+        if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
+        std::printf("%s\n", out.c_str());
+      }
+    }
+    return 0;
+  };
+}
+
+}  // namespace ot::app

@@ -1,0 +1,24 @@
+#include "app/commands.h"
+
+namespace ot::app {
+
+Commands::Commands(CLI::App& app) {
+  auto add = [&](const char* name, const char* about, std::function<int()> (*make)(CLI::App&)) {
+    CLI::App* c = app.add_subcommand(name, about);
+    entries_.push_back({c, make(*c)});
+  };
+  add("render", "Render a scene headless to PNG, EXR or PFM", add_render_command);
+  add("stats", "Build the acceleration structure of a scene and report it", add_stats_command);
+  add("raycast", "Trace a fixed set of rays without shading and report rays per second", add_raycast_command);
+  add("merge", "Combine checkpoints rendered with different seeds into one image", add_merge_command);
+  add("shaders", "List the embedded shaders, or write the expanded program variants", add_shaders_command);
+}
+
+int Commands::run() {
+  for (const Entry& e : entries_) {
+    if (e.command->parsed()) return e.run();
+  }
+  return 1;
+}
+
+}  // namespace ot::app

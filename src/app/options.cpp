@@ -1,0 +1,24 @@
+#include "app/options.h"
+
+namespace ot::app {
+
+void add_accel_flags(CLI::App& c, AccelFlags& f) {
+  c.add_option("--octree-leaf", f.octree.leaf_size, "Octree: split nodes holding more primitives than this")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str()
+      ->group("Accelerator tuning");
+  c.add_option("--octree-depth", f.octree.max_depth, "Octree: deepest level")
+      ->check(CLI::Range(0, kOctreeMaxDepth))
+      ->capture_default_str()
+      ->group("Accelerator tuning");
+  c.add_option("--bvh-leaf", f.bvh.leaf_size, "BVH: most primitives in a leaf")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str()
+      ->group("Accelerator tuning");
+  c.add_option("--threads", f.octree.threads, "Build threads (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->group("Accelerator tuning")
+      ->each([&f](const std::string& v) { f.bvh.threads = std::stoi(v); });
+}
+
+}  // namespace ot::app

@@ -1,0 +1,122 @@
+#include "render/checkpoint.h"
+
+#include <fmt/format.h>
+
+#include <cstring>
+#include <fstream>
+#include <set>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace ot {
+namespace {
+
+constexpr char kMagic[8] = {'O', 'T', 'C', 'K', 'P', 'T', '0', '1'};
+
+struct Header {
+  char magic[8];
+  std::uint32_t width, height, spp, max_depth, seed, reserved;
+  std::uint64_t scene_hash, rays, rays_hit, bad_samples;
+  double seconds;
+};
+
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::uint64_t hash_text(const std::string& text) { return fnv1a(text.data(), text.size()); }
+
+Image Checkpoint::image() const {
+  Image img(static_cast<int>(width), static_cast<int>(height));
+  for (std::size_t i = 0; i < accum.size(); ++i)
+    img.pixels[i] = accum[i].w > 0.0f ? vec3(accum[i]) / accum[i].w : vec3(0.0f);
+  return img;
+}
+
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
+  Header h{};
+  std::memcpy(h.magic, kMagic, sizeof(kMagic));
+  h.width = c.width;
+  h.height = c.height;
+  h.spp = c.spp;
+  h.max_depth = c.max_depth;
+  h.seed = c.seed;
+  h.scene_hash = c.scene_hash;
+  h.rays = c.rays;
+  h.rays_hit = c.rays_hit;
+  h.bad_samples = c.bad_samples;
+  h.seconds = c.seconds;
+  write_atomically(file, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    const std::size_t bytes = c.accum.size() * sizeof(vec4);
+    std::uint64_t sum = fnv1a(c.accum.data(), bytes, fnv1a(&h, sizeof(h)));
+    out.write(reinterpret_cast<const char*>(&h), sizeof(h));
+    out.write(reinterpret_cast<const char*>(c.accum.data()), static_cast<std::streamsize>(bytes));
+    out.write(reinterpret_cast<const char*>(&sum), sizeof(sum));
+    if (!out) throw Error(file.string(), "cannot write checkpoint");
+  });
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file.string(), "cannot open checkpoint");
+  Header h{};
+  in.read(reinterpret_cast<char*>(&h), sizeof(h));
+  if (!in || std::memcmp(h.magic, kMagic, sizeof(kMagic)) != 0) throw Error(file.string(), "not an octrace checkpoint");
+  if (h.width == 0 || h.height == 0 || h.width > 32768 || h.height > 32768)
+    throw Error(file.string(), "checkpoint has an impossible image size");
+  Checkpoint c;
+  c.width = h.width;
+  c.height = h.height;
+  c.spp = h.spp;
+  c.max_depth = h.max_depth;
+  c.seed = h.seed;
+  c.scene_hash = h.scene_hash;
+  c.rays = h.rays;
+  c.rays_hit = h.rays_hit;
+  c.bad_samples = h.bad_samples;
+  c.seconds = h.seconds;
+  c.accum.resize(static_cast<std::size_t>(h.width) * h.height);
+  const std::size_t bytes = c.accum.size() * sizeof(vec4);
+  in.read(reinterpret_cast<char*>(c.accum.data()), static_cast<std::streamsize>(bytes));
+  std::uint64_t sum = 0;
+  in.read(reinterpret_cast<char*>(&sum), sizeof(sum));
+  if (!in) throw Error(file.string(), "checkpoint is truncated");
+  if (in.peek() != std::char_traits<char>::eof()) throw Error(file.string(), "checkpoint has trailing bytes");
+  if (sum != fnv1a(c.accum.data(), bytes, fnv1a(&h, sizeof(h))))
+    throw Error(file.string(), "checkpoint is damaged (checksum)");
+  return c;
+}
+
+Checkpoint merge_checkpoints(const std::vector<Checkpoint>& parts, const std::vector<std::string>& names) {
+  if (parts.empty()) throw Error("merge: no checkpoints given");
+  Checkpoint out = parts[0];
+  std::set<std::uint32_t> seeds{out.seed};
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const Checkpoint& p = parts[i];
+    const std::string& name = names[i];
+    if (p.width != out.width || p.height != out.height) {
+      throw Error(name, fmt::format("is {}x{}, {} is {}x{}", p.width, p.height, names[0], out.width, out.height));
+    }
+    if (p.scene_hash != out.scene_hash)
+      throw Error(name, fmt::format("was rendered from another scene file than {}", names[0]));
+    if (p.max_depth != out.max_depth)
+      throw Error(name, fmt::format("has max_depth {}, {} has {}", p.max_depth, names[0], out.max_depth));
+    if (!seeds.insert(p.seed).second)
+      throw Error(name, fmt::format("repeats seed {}: its samples would be counted twice", p.seed));
+    for (std::size_t k = 0; k < out.accum.size(); ++k) out.accum[k] += p.accum[k];
+    out.spp += p.spp;
+    out.rays += p.rays;
+    out.rays_hit += p.rays_hit;
+    out.bad_samples += p.bad_samples;
+    out.seconds += p.seconds;
+  }
+  return out;
+}
+
+}  // namespace ot

@@ -1,0 +1,182 @@
+#include "render/render_job.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "gpu/context.h"
+#include "render/checkpoint.h"
+
+namespace ot {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file.string(), "cannot open scene file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void apply_overrides(const RenderJob& job, Scene& scene) {
+  RenderSettings& r = scene.render;
+  if (job.width) r.width = *job.width;
+  if (job.height) r.height = *job.height;
+  if (job.spp) r.spp = *job.spp;
+  if (job.max_depth) r.max_depth = *job.max_depth;
+  if (job.seed) r.seed = *job.seed;
+  if (static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height) > (1ull << 28)) {
+    throw Error(fmt::format("an image of {}x{} pixels is too large (at most 268 million pixels)", r.width, r.height));
+  }
+}
+
+Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t scene_hash) {
+  Checkpoint c = read_checkpoint(job.resume);
+  const std::string name = job.resume.string();
+  const RenderSettings& r = scene.render;
+  if (c.scene_hash != scene_hash)
+    throw Error(name, fmt::format("was rendered from a different scene file than {}", job.scene.string()));
+  if (c.width != static_cast<std::uint32_t>(r.width) || c.height != static_cast<std::uint32_t>(r.height)) {
+    throw Error(name, fmt::format("is {}x{}, the render is {}x{}", c.width, c.height, r.width, r.height));
+  }
+  if (c.seed != r.seed) throw Error(name, fmt::format("was rendered with seed {}, not {}", c.seed, r.seed));
+  if (c.max_depth != static_cast<std::uint32_t>(r.max_depth)) {
+    throw Error(name, fmt::format("was rendered with max_depth {}, not {}", c.max_depth, r.max_depth));
+  }
+  if (c.spp > static_cast<std::uint32_t>(r.spp))
+    throw Error(name, fmt::format("already holds {} spp, more than the {} asked for", c.spp, r.spp));
+  return c;
+}
+
+Checkpoint snapshot(Renderer& renderer, const Scene& scene, std::uint64_t scene_hash, double seconds) {
+  Checkpoint c;
+  c.width = static_cast<std::uint32_t>(renderer.width());
+  c.height = static_cast<std::uint32_t>(renderer.height());
+  c.spp = static_cast<std::uint32_t>(renderer.samples());
+  c.max_depth = static_cast<std::uint32_t>(scene.render.max_depth);
+  c.seed = scene.render.seed;
+  c.scene_hash = scene_hash;
+  RenderCounters k = renderer.counters();
+  c.rays = k.rays;
+  c.rays_hit = k.rays_hit;
+  c.bad_samples = k.bad_samples;
+  c.seconds = seconds;
+  c.accum = renderer.accumulation();
+  return c;
+}
+
+}  // namespace
+
+RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop, const ProgressFn& progress) {
+  const auto setup_start = Clock::now();
+  if (!is_image_extension(job.out)) {
+    throw Error(job.out.string(), "unknown image format (expected .png, .exr or .pfm)");
+  }
+  // Refuse an unwritable destination now, not after hours of rendering.
+  for (const std::filesystem::path& p : {job.out, job.stats, job.checkpoint}) {
+    std::error_code ec;
+    std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    if (!p.empty() && !std::filesystem::is_directory(dir, ec)) throw Error(p.string(), "its folder does not exist");
+  }
+  const std::string text = read_text(job.scene);
+  const std::uint64_t scene_hash = hash_text(text);
+  Scene scene = parse_scene(text, job.scene);
+  apply_overrides(job, scene);
+  if (scene.objects.empty())
+    warn(fmt::format("{}: the scene has no objects; the image shows only the background", job.scene.string()));
+  std::optional<Checkpoint> resumed;
+  if (!job.resume.empty()) resumed = load_resume(job, scene, scene_hash);
+
+  gpu::HeadlessContext context(job.debug_gl);
+  RendererOptions options;
+  options.accel = job.accel;
+  options.accel_params = job.accel_params;
+  options.tile = job.tile;
+  Renderer renderer(context.info(), scene, options);
+  if (renderer.gpu_scene().degenerate > 0) {
+    warn(fmt::format("{}: skipped {} degenerate triangles (zero area, NaN or infinite)", job.scene.string(),
+                     renderer.gpu_scene().degenerate));
+  }
+  double resumed_seconds = 0.0;
+  if (resumed) {
+    renderer.set_accumulation(resumed->accum, static_cast<int>(resumed->spp),
+                              {resumed->rays, resumed->rays_hit, resumed->bad_samples});
+    resumed_seconds = resumed->seconds;
+  }
+  renderer.prepare();
+  glFinish();
+
+  RenderReport report;
+  report.setup_seconds = since(setup_start);
+  report.width = scene.render.width;
+  report.height = scene.render.height;
+  report.renderer = context.info().renderer;
+  report.triangles = renderer.gpu_scene().triangles.size();
+  report.spheres = renderer.gpu_scene().spheres.size();
+  report.accel = renderer.accel_stats();
+
+  const auto start = Clock::now();
+  while (renderer.samples() < scene.render.spp && !stop.load()) {
+    renderer.render_pass();
+    if (progress)
+      progress(renderer.samples(), scene.render.spp, resumed_seconds + since(start), renderer.counters().rays_hit);
+  }
+  glFinish();
+  report.seconds = resumed_seconds + since(start);
+  report.interrupted = renderer.samples() < scene.render.spp;
+  report.spp = renderer.samples();
+  report.counters = renderer.counters();
+  report.gpu_bytes = renderer.gpu_bytes();
+
+  write_image(job.out, renderer.image(), job.tonemap, job.exposure);
+  std::filesystem::path ckpt = job.checkpoint;
+  if (ckpt.empty()) ckpt = std::filesystem::path(job.out.string() + ".ckpt");
+  write_checkpoint(ckpt, snapshot(renderer, scene, scene_hash, report.seconds));
+  if (!job.stats.empty()) write_stats_json(job.stats, report);
+  if (report.counters.bad_samples > 0) {
+    warn(fmt::format("dropped {} NaN or infinite samples", report.counters.bad_samples));
+  }
+  if (report.counters.rays_hit == 0 && !scene.objects.empty() && report.spp > 0) {
+    warn(fmt::format("{}: no ray hit anything; is the camera looking at the scene?", job.scene.string()));
+  }
+  return report;
+}
+
+void write_stats_json(const std::filesystem::path& file, const RenderReport& r) {
+  nlohmann::ordered_json j;
+  j["seconds"] = r.seconds;
+  j["setup_seconds"] = r.setup_seconds;
+  j["spp"] = r.spp;
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["rays"] = r.counters.rays;
+  j["rays_hit"] = r.counters.rays_hit;
+  j["rays_per_second"] = r.rays_per_second();
+  j["accel"] = std::string(accel_name(r.accel.kind));
+  j["triangles"] = r.triangles;
+  j["spheres"] = r.spheres;
+  j["build_seconds"] = r.accel.build_seconds;
+  j["gpu_bytes"] = r.gpu_bytes;
+  j["renderer"] = r.renderer;
+  j["bad_samples"] = r.counters.bad_samples;
+  j["interrupted"] = r.interrupted;
+  j["accel_nodes"] = r.accel.nodes;
+  j["accel_height"] = r.accel.height;
+  j["skipped_degenerate"] = r.accel.skipped_degenerate;
+  write_atomically(file, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    if (!out) throw Error(file.string(), "cannot write statistics");
+  });
+}
+
+}  // namespace ot

@@ -1,0 +1,56 @@
+// A whole headless render, as `octrace render` runs it: load the scene, build the
+// accelerator, trace the passes (resuming from a checkpoint if asked), report progress,
+// stop cleanly on request, and write the image, the checkpoint and the statistics.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "accel/accel.h"
+#include "image/image.h"
+#include "render/renderer.h"
+
+namespace ot {
+
+struct RenderJob {
+  std::filesystem::path scene;
+  std::filesystem::path out = "out.png";
+  std::optional<int> spp, width, height, max_depth;
+  std::optional<std::uint32_t> seed;
+  AccelKind accel = AccelKind::Octree;
+  AccelParams accel_params;
+  int tile = 256;
+  ToneMap tonemap = ToneMap::Clamp;
+  float exposure = 0.0f;
+  std::filesystem::path stats;       // empty: none
+  std::filesystem::path checkpoint;  // empty: out + ".ckpt"
+  std::filesystem::path resume;      // empty: start afresh
+  bool debug_gl = false;
+};
+
+struct RenderReport {
+  double seconds = 0.0;        // rendering wall time (this run plus a resumed checkpoint's)
+  double setup_seconds = 0.0;  // loading, building, uploading, compiling
+  int spp = 0;
+  int width = 0, height = 0;
+  RenderCounters counters;
+  AccelStats accel;
+  std::uint64_t gpu_bytes = 0;
+  std::string renderer;
+  std::uint64_t triangles = 0, spheres = 0;
+  bool interrupted = false;
+  double rays_per_second() const { return seconds > 0.0 ? static_cast<double>(counters.rays_hit) / seconds : 0.0; }
+};
+
+// Called after each pass: samples done, samples wanted, seconds so far, rays hit so far.
+using ProgressFn = std::function<void(int done, int total, double seconds, std::uint64_t rays_hit)>;
+
+// Throws ot::Error on bad input. `stop` is polled between passes.
+RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop, const ProgressFn& progress);
+
+void write_stats_json(const std::filesystem::path& file, const RenderReport& report);
+
+}  // namespace ot

@@ -1,0 +1,211 @@
+#include "render/renderer.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace ot {
+
+Renderer::Renderer(const gpu::GlInfo& gl, Scene& scene, const RendererOptions& options)
+    : gl_(gl), scene_(scene), options_(options), buffers_(gl) {
+  width_ = scene.render.width;
+  height_ = scene.render.height;
+  max_depth_ = scene.render.max_depth;
+  seed_ = scene.render.seed;
+  gpu_scene_ = build_gpu_scene(scene_);
+  buffers_.upload_geometry(gpu_scene_);
+  accel_ = build_accel(options.accel, gpu_scene_, options.accel_params);
+  buffers_.upload_accel(accel_);
+  counters_ = gpu::Buffer("counter", OT_COUNTER_COUNT * sizeof(std::uint32_t), nullptr, gl_);
+  set_image_size(width_, height_);
+}
+
+void Renderer::set_image_size(int width, int height) {
+  width_ = width;
+  height_ = height;
+  std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  accum_ = gpu::Buffer("accumulation", pixels * sizeof(vec4), nullptr, gl_);
+  ids_ = gpu::Buffer("object-id", object_ids_ ? pixels * sizeof(std::uint32_t) : 0, nullptr, gl_);
+  update_params();
+  reset();
+}
+
+void Renderer::enable_object_ids(bool on) {
+  if (on == object_ids_) return;
+  object_ids_ = on;
+  set_image_size(width_, height_);
+}
+
+void Renderer::set_max_depth(int max_depth) {
+  max_depth_ = max_depth;
+  update_params();
+  reset();
+}
+
+void Renderer::set_seed(std::uint32_t seed) {
+  seed_ = seed;
+  update_params();
+  reset();
+}
+
+void Renderer::set_tile(int tile) {
+  options_.tile = std::max(8, tile);
+  next_tile_ = 0;
+}
+
+void Renderer::set_accel(AccelKind kind) {
+  if (kind == accel_.kind) return;
+  read_counters();
+  accel_ = build_accel(kind, gpu_scene_, options_.accel_params);
+  buffers_.upload_accel(accel_);
+  update_params();
+  reset();
+}
+
+void Renderer::camera_changed() {
+  update_params();
+  reset();
+}
+
+void Renderer::materials_changed() {
+  gpu_scene_ = build_gpu_scene(scene_);
+  buffers_.upload_geometry(gpu_scene_);
+  update_params();
+  reset();
+}
+
+void Renderer::object_moved(std::size_t object) {
+  read_counters();
+  update_gpu_object(gpu_scene_, scene_, object);
+  buffers_.upload_geometry(gpu_scene_);
+  accel_ = build_accel(accel_.kind, gpu_scene_, options_.accel_params);
+  buffers_.upload_accel(accel_);
+  update_params();
+  reset();
+}
+
+void Renderer::update_params() {
+  params_ = make_frame_params(scene_, gpu_scene_, width_, height_, max_depth_, seed_);
+  params_.accel_min = accel_.bounds.empty() ? vec3(0.0f) : accel_.bounds.min;
+  params_.accel_max = accel_.bounds.empty() ? vec3(0.0f) : accel_.bounds.max;
+  params_.flags = object_ids_ ? OT_FLAG_OBJECT_IDS : 0u;
+  buffers_.upload_params(params_);
+}
+
+void Renderer::reset() {
+  accum_.clear();
+  samples_ = 0;
+  next_tile_ = 0;
+}
+
+void Renderer::prepare() {
+  // Drivers may compile lazily (llvmpipe at the first dispatch): run one work group on
+  // pixels outside the image, which writes nothing, so that timings exclude compilation.
+  const gpu::Program& program = buffers_.program("pathtrace.comp");
+  program.use();
+  buffers_.bind();
+  accum_.bind(OT_BINDING_ACCUM);
+  counters_.bind(OT_BINDING_COUNTERS);
+  ids_.bind(OT_BINDING_IDS);
+  glUniform1ui(program.uniform("u_sample_index"), 0u);
+  glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(width_), static_cast<GLuint>(height_));
+  glDispatchCompute(1, 1, 1);
+  glFinish();
+  gpu::check_gl("kernel warm-up");
+}
+
+int Renderer::tiles_per_pass() const {
+  int t = options_.tile;
+  return ((width_ + t - 1) / t) * ((height_ + t - 1) / t);
+}
+
+void Renderer::render_pass() {
+  while (!render_tiles(tiles_per_pass())) {
+  }
+}
+
+bool Renderer::render_tiles(int max_tiles) {
+  const gpu::Program& program = buffers_.program("pathtrace.comp");
+  program.use();
+  buffers_.bind();
+  accum_.bind(OT_BINDING_ACCUM);
+  counters_.bind(OT_BINDING_COUNTERS);
+  ids_.bind(OT_BINDING_IDS);
+  glUniform1ui(program.uniform("u_sample_index"), static_cast<GLuint>(samples_));
+  const int t = options_.tile;
+  const int tiles_x = (width_ + t - 1) / t;
+  const std::uint64_t rays_per_pixel = 2ull * static_cast<std::uint64_t>(max_depth_) + 2ull;
+  for (int n = 0; n < max_tiles && next_tile_ < tiles_per_pass(); ++n, ++next_tile_) {
+    const int ox = (next_tile_ % tiles_x) * t, oy = (next_tile_ / tiles_x) * t;
+    const int w = std::min(t, width_ - ox), h = std::min(t, height_ - oy);
+    const std::uint64_t bound = rays_per_pixel * static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+    if (pending_bound_ + bound > 0xFFFFFFFFull) {
+      read_counters();
+      program.use();
+      counters_.bind(OT_BINDING_COUNTERS);
+    }
+    pending_bound_ += bound;
+    glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(ox), static_cast<GLuint>(oy));
+    glDispatchCompute(static_cast<GLuint>((w + 7) / 8), static_cast<GLuint>((h + 7) / 8), 1);
+  }
+  if (next_tile_ < tiles_per_pass()) return false;
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+  gpu::check_gl("path tracing");
+  next_tile_ = 0;
+  ++samples_;
+  return true;
+}
+
+void check_loops_finished(std::uint64_t truncated, const gpu::GlInfo& gl, const char* what) {
+  if (truncated == 0) return;
+  throw Error(
+      fmt::format("the GPU driver ({}) ended shader loops early in {} {}, so the result would be wrong "
+                  "(Mesa's llvmpipe allows 65535 loop iterations per invocation); use --accel octree or "
+                  "--accel bvh for a scene this size",
+                  gl.renderer, truncated, what));
+}
+
+void Renderer::read_counters() {
+  if (pending_bound_ == 0) return;
+  std::uint32_t c[OT_COUNTER_COUNT] = {};
+  counters_.download(c, sizeof(c));
+  counters_.clear();
+  pending_bound_ = 0;
+  check_loops_finished(c[OT_COUNTER_TRUNCATED], gl_, "samples");
+  totals_.rays += c[OT_COUNTER_RAYS];
+  totals_.rays_hit += c[OT_COUNTER_RAYS_HIT];
+  totals_.bad_samples += c[OT_COUNTER_BAD_SAMPLES];
+}
+
+RenderCounters Renderer::counters() {
+  read_counters();
+  return totals_;
+}
+
+std::vector<vec4> Renderer::accumulation() const {
+  std::vector<vec4> accum(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
+  accum_.download(accum.data(), accum.size() * sizeof(vec4));
+  return accum;
+}
+
+void Renderer::set_accumulation(const std::vector<vec4>& accum, int samples, const RenderCounters& counters) {
+  if (accum.size() != static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_)) {
+    throw Error("the accumulation buffer does not match the image size");
+  }
+  accum_.upload(accum.data(), accum.size() * sizeof(vec4));
+  samples_ = samples;
+  next_tile_ = 0;
+  read_counters();
+  totals_ = counters;
+}
+
+Image Renderer::image() const {
+  std::vector<vec4> accum = accumulation();
+  Image image(width_, height_);
+  for (std::size_t i = 0; i < accum.size(); ++i) {
+    image.pixels[i] = accum[i].w > 0.0f ? vec3(accum[i]) / accum[i].w : vec3(0.0f);
+  }
+  return image;
+}
+
+}  // namespace ot

@@ -1,0 +1,95 @@
+// Renderer: progressive path tracing of a Scene on the GPU. Each pass adds one sample per
+// pixel, dispatched tile by tile so that no single dispatch runs long; the accumulation
+// buffer holds per pixel the sum of samples and their count. Counters of rays traced and
+// rays that hit are summed on the GPU and read back before they could overflow.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "accel/accel.h"
+#include "image/image.h"
+#include "render/scene_buffers.h"
+#include "scene/gpu_scene.h"
+#include "scene/scene.h"
+
+namespace ot {
+
+struct RenderCounters {
+  std::uint64_t rays = 0;         // camera, bounce and shadow rays traced
+  std::uint64_t rays_hit = 0;     // of which found a hit (every shadow ray finds its light or an occluder)
+  std::uint64_t bad_samples = 0;  // NaN or infinite samples, dropped
+};
+
+// Throws ot::Error if the driver cut shader loops short in `truncated` invocations (see
+// intersect.glsl): the answer would be wrong.
+void check_loops_finished(std::uint64_t truncated, const gpu::GlInfo& gl, const char* what);
+
+struct RendererOptions {
+  AccelKind accel = AccelKind::Octree;
+  AccelParams accel_params;
+  int tile = 256;  // tile edge in pixels
+};
+
+class Renderer {
+public:
+  // Builds the accelerator and uploads everything; the scene must outlive the renderer.
+  Renderer(const gpu::GlInfo& gl, Scene& scene, const RendererOptions& options);
+
+  void set_image_size(int width, int height);
+  void set_max_depth(int max_depth);
+  void set_seed(std::uint32_t seed);
+  void set_tile(int tile);
+  void set_accel(AccelKind kind);
+  // After changing scene.camera, scene.background or scene.materials.
+  void camera_changed();
+  void materials_changed();
+  // After scene.set_transform(object, ...): refresh that object and rebuild the accelerator.
+  void object_moved(std::size_t object);
+
+  // The viewer's picking highlight: per pixel, the object its camera ray hit.
+  void enable_object_ids(bool on);
+  const gpu::Buffer& object_id_buffer() const { return ids_; }
+  void reset();    // forget every sample
+  void prepare();  // compiles the kernel now rather than at the first pass
+  void render_pass();
+  // Renders up to max_tiles tiles of the current pass; true when that finished the pass.
+  bool render_tiles(int max_tiles);
+  int tiles_per_pass() const;
+
+  int samples() const { return samples_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  RenderCounters counters();
+  std::vector<vec4> accumulation() const;  // rgb sum, sample count
+  void set_accumulation(const std::vector<vec4>& accum, int samples, const RenderCounters& counters);
+  Image image() const;
+
+  AccelKind accel() const { return accel_.kind; }
+  const AccelStats& accel_stats() const { return accel_.stats; }
+  const Accel& accel_data() const { return accel_; }
+  const GpuScene& gpu_scene() const { return gpu_scene_; }
+  std::uint64_t gpu_bytes() const { return buffers_.bytes() + accum_.bytes() + counters_.bytes(); }
+  const gpu::Buffer& accum_buffer() const { return accum_; }
+
+private:
+  void update_params();
+  void read_counters();
+
+  const gpu::GlInfo& gl_;
+  Scene& scene_;
+  RendererOptions options_;
+  GpuScene gpu_scene_;
+  Accel accel_;
+  gpu::FrameParams params_{};
+  SceneBuffers buffers_;
+  gpu::Buffer accum_, counters_, ids_;
+  bool object_ids_ = false;
+  int width_ = 0, height_ = 0, max_depth_ = 0;
+  std::uint32_t seed_ = 0;
+  int samples_ = 0;
+  int next_tile_ = 0;
+  std::uint64_t pending_bound_ = 0;  // most rays the GPU counters may hold now
+  RenderCounters totals_;
+};
+
+}  // namespace ot

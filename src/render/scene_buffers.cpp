@@ -1,0 +1,79 @@
+#include "render/scene_buffers.h"
+
+#include <fmt/format.h>
+
+namespace ot {
+namespace {
+
+// Brute force over more primitives than this is unrolled (trace_brute.glsl): 2048 x 18
+// rays per path stays inside llvmpipe's loop budget with the plain loop, which is faster there.
+constexpr std::uint32_t kBruteUnrollFrom = 2048;
+
+}  // namespace
+
+void SceneBuffers::upload_geometry(const GpuScene& scene) {
+  triangles_ = gpu::Buffer("triangle", scene.triangles, gl_);
+  normals_ = gpu::Buffer("vertex-normal", scene.normals, gl_);
+  spheres_ = gpu::Buffer("sphere", scene.spheres, gl_);
+  materials_ = gpu::Buffer("material", scene.materials, gl_);
+  lights_ = gpu::Buffer("light", scene.lights, gl_);
+  if ((scene.prim_count() > kBruteUnrollFrom) != (prims_ > kBruteUnrollFrom)) programs_.clear();
+  prims_ = scene.prim_count();
+  gpu::check_gl("scene upload");
+}
+
+void SceneBuffers::upload_accel(const Accel& accel) {
+  if (accel.kind == AccelKind::Octree)
+    nodes_ = gpu::Buffer("octree-node", accel.octree_nodes, gl_);
+  else if (accel.kind == AccelKind::Bvh)
+    nodes_ = gpu::Buffer("BVH-node", accel.bvh_nodes, gl_);
+  else
+    nodes_ = gpu::Buffer("empty-node", 0, nullptr, gl_);
+  indices_ = gpu::Buffer("primitive-index", accel.prim_indices, gl_);
+  std::uint32_t stack = accel.kind == AccelKind::Octree ? accel.stats.height + 1 : 2;
+  if (accel.kind != accel_ || stack != stack_) programs_.clear();
+  accel_ = accel.kind;
+  stack_ = std::max<std::uint32_t>(stack, 2);
+  gpu::check_gl("accelerator upload");
+}
+
+void SceneBuffers::upload_params(const gpu::FrameParams& params) {
+  if (params_.id() == 0)
+    params_ = gpu::Buffer("parameter", sizeof(params), &params, gl_);
+  else
+    params_.upload(&params, sizeof(params));
+}
+
+void SceneBuffers::bind() const {
+  params_.bind(OT_BINDING_PARAMS);
+  triangles_.bind(OT_BINDING_TRIANGLES);
+  normals_.bind(OT_BINDING_NORMALS);
+  spheres_.bind(OT_BINDING_SPHERES);
+  materials_.bind(OT_BINDING_MATERIALS);
+  lights_.bind(OT_BINDING_LIGHTS);
+  nodes_.bind(OT_BINDING_NODES);
+  indices_.bind(OT_BINDING_INDICES);
+}
+
+const gpu::Program& SceneBuffers::program(const std::string& file) {
+  auto it = programs_.find(file);
+  if (it != programs_.end()) return it->second;
+  gpu::Defines defines;
+  if (accel_ == AccelKind::Octree) {
+    defines.emplace_back("OT_ACCEL_OCTREE", "1");
+    defines.emplace_back("OT_OCTREE_STACK", std::to_string(stack_));
+  } else if (accel_ == AccelKind::Bvh) {
+    defines.emplace_back("OT_ACCEL_BVH", "1");
+  } else {
+    defines.emplace_back("OT_ACCEL_NONE", "1");
+    if (prims_ > kBruteUnrollFrom) defines.emplace_back("OT_BRUTE_UNROLL", "1");
+  }
+  return programs_.emplace(file, gpu::Program(file, defines)).first->second;
+}
+
+std::uint64_t SceneBuffers::bytes() const {
+  return params_.bytes() + triangles_.bytes() + normals_.bytes() + spheres_.bytes() + materials_.bytes() +
+         lights_.bytes() + nodes_.bytes() + indices_.bytes();
+}
+
+}  // namespace ot

@@ -1,0 +1,40 @@
+// SceneBuffers: the scene and its accelerator on the GPU (one storage buffer per array of
+// GpuScene and Accel, plus the parameters), bound at the binding points of layout.h, and
+// the compute programs compiled for that accelerator. Shared by the path tracer and the
+// ray caster.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+
+#include "accel/accel.h"
+#include "gpu/buffer.h"
+#include "gpu/program.h"
+#include "scene/gpu_scene.h"
+
+namespace ot {
+
+class SceneBuffers {
+public:
+  explicit SceneBuffers(const gpu::GlInfo& gl) : gl_(gl) {}
+
+  void upload_geometry(const GpuScene& scene);
+  void upload_accel(const Accel& accel);
+  void upload_params(const gpu::FrameParams& params);
+  void bind() const;
+  // The program for `file` compiled for the current accelerator (cached).
+  const gpu::Program& program(const std::string& file);
+
+  std::uint64_t bytes() const;  // every buffer uploaded
+  const gpu::GlInfo& gl() const { return gl_; }
+
+private:
+  const gpu::GlInfo& gl_;
+  gpu::Buffer params_, triangles_, normals_, spheres_, materials_, lights_, nodes_, indices_;
+  AccelKind accel_ = AccelKind::None;
+  std::uint32_t stack_ = 2;
+  std::uint32_t prims_ = 0;
+  std::map<std::string, gpu::Program> programs_;
+};
+
+}  // namespace ot

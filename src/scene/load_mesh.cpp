@@ -1,0 +1,362 @@
+// Mesh loading through assimp. Gzipped files (.ply.gz) are inflated with zlib first and
+// read from memory; everything else is read from disk so that OBJ's MTL files and glTF's
+// buffers are found. The result is checked before use: index ranges, vertex counts.
+//
+// Debian's assimp aborts on some malformed files (assertions are on; see
+// tests/load_mesh_test.cpp), and a parser can loop. So load_mesh runs the import in a
+// forked child process with a time limit, which sends the mesh back through a pipe: a
+// crash or a hang there becomes an ordinary error naming the file.
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+#include <zlib.h>
+
+#include <functional>
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "scene/mesh.h"
+
+namespace ot {
+namespace {
+
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices;
+constexpr std::size_t kMaxInflated = std::size_t(4) << 30;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file.string(), "cannot open mesh file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string gunzip(const std::string& packed, const std::string& name) {
+  z_stream zs{};
+  if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw Error(name, "zlib could not start");
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
+  zs.avail_in = static_cast<uInt>(packed.size());
+  std::string out;
+  char chunk[1 << 16];
+  int status = Z_OK;
+  while (status != Z_STREAM_END) {
+    zs.next_out = reinterpret_cast<Bytef*>(chunk);
+    zs.avail_out = sizeof(chunk);
+    status = inflate(&zs, Z_NO_FLUSH);
+    if (status != Z_OK && status != Z_STREAM_END) {
+      inflateEnd(&zs);
+      throw Error(name, fmt::format("not a valid gzip file ({})", zs.msg ? zs.msg : "truncated"));
+    }
+    out.append(chunk, sizeof(chunk) - zs.avail_out);
+    if (out.size() > kMaxInflated) {
+      inflateEnd(&zs);
+      throw Error(name, "inflates to more than 4 GiB");
+    }
+    if (status == Z_OK && zs.avail_in == 0 && zs.avail_out != 0) {
+      inflateEnd(&zs);
+      throw Error(name, "gzip data is truncated");
+    }
+  }
+  inflateEnd(&zs);
+  return out;
+}
+
+vec3 color(const aiMaterial& m, const char* key, unsigned type, unsigned index, vec3 fallback) {
+  aiColor4D c;
+  if (m.Get(key, type, index, c) != AI_SUCCESS) return fallback;
+  return {c.r, c.g, c.b};
+}
+
+MeshMaterial convert_material(const aiMaterial& m, unsigned index) {
+  MeshMaterial out;
+  aiString name;
+  out.name =
+      m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0 ? name.C_Str() : fmt::format("material{}", index);
+  out.diffuse = color(m, AI_MATKEY_BASE_COLOR, color(m, AI_MATKEY_COLOR_DIFFUSE, vec3(0.8f)));
+  out.emission = color(m, AI_MATKEY_COLOR_EMISSIVE, vec3(0.0f));
+  float strength = 1.0f;
+  if (m.Get(AI_MATKEY_EMISSIVE_INTENSITY, strength) == AI_SUCCESS && std::isfinite(strength)) out.emission *= strength;
+  if (!finite(out.diffuse)) out.diffuse = vec3(0.8f);
+  if (!finite(out.emission)) out.emission = vec3(0.0f);
+  return out;
+}
+
+Mesh convert(const aiScene& scene, const std::string& name) {
+  Mesh mesh;
+  for (unsigned i = 0; i < scene.mNumMaterials; ++i)
+    mesh.materials.push_back(convert_material(*scene.mMaterials[i], i));
+  if (mesh.materials.empty()) mesh.materials.push_back({"default", vec3(0.8f), vec3(0.0f)});
+  bool all_normals = scene.mNumMeshes > 0;
+  std::size_t vertex_total = 0;
+  std::size_t face_total = 0;
+  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+    all_normals = all_normals && scene.mMeshes[i]->HasNormals();
+    vertex_total += scene.mMeshes[i]->mNumVertices;
+    face_total += scene.mMeshes[i]->mNumFaces;
+  }
+  if (vertex_total >= 0xFFFFFFFFu || face_total >= 0xFFFFFFFFu)
+    throw Error(name, "more than 4 billion vertices or faces");
+  mesh.positions.reserve(vertex_total);
+  mesh.faces.reserve(face_total);
+  mesh.face_material.reserve(face_total);
+  if (all_normals) mesh.normals.reserve(vertex_total);
+  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+    const aiMesh& m = *scene.mMeshes[i];
+    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+    const std::uint32_t material = m.mMaterialIndex < mesh.materials.size() ? m.mMaterialIndex : 0u;
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+      mesh.positions.emplace_back(m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z);
+      if (all_normals) mesh.normals.emplace_back(m.mNormals[v].x, m.mNormals[v].y, m.mNormals[v].z);
+    }
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= m.mNumVertices) {
+          throw Error(name, fmt::format("face {} of mesh {} refers to vertex {} of {}", f, i, face.mIndices[k],
+                                        m.mNumVertices));
+        }
+      }
+      mesh.faces.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
+      mesh.face_material.push_back(material);
+    }
+  }
+  if (mesh.faces.empty()) throw Error(name, "holds no triangles");
+  return mesh;
+}
+
+std::string importer_error(const Assimp::Importer& importer) {
+  std::string e = importer.GetErrorString();
+  while (!e.empty() && (e.back() == '\n' || e.back() == '\r' || e.back() == ' ')) e.pop_back();
+  std::replace(e.begin(), e.end(), '\n', ' ');
+  return e.empty() ? "unreadable or unsupported file" : e;
+}
+
+// The child's answer: 'M' and a mesh, or 'E' and a message.
+class Writer {
+public:
+  template <class T>
+  void put(const T& v) {
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void put_vector(const std::vector<T>& v) {
+    put<std::uint64_t>(v.size());
+    bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void put_string(const std::string& s) {
+    put<std::uint64_t>(s.size());
+    bytes_ += s;
+  }
+  const std::string& bytes() const { return bytes_; }
+
+private:
+  std::string bytes_;
+};
+
+class Reader {
+public:
+  Reader(const std::string& bytes, const std::string& name) : bytes_(bytes), name_(name) {}
+  template <class T>
+  T get() {
+    T v;
+    take(&v, sizeof(T));
+    return v;
+  }
+  template <class T>
+  std::vector<T> get_vector() {
+    auto n = get<std::uint64_t>();
+    if (n > (bytes_.size() - pos_) / sizeof(T)) fail();
+    std::vector<T> v(n);
+    take(v.data(), n * sizeof(T));
+    return v;
+  }
+  std::string get_string() {
+    auto n = get<std::uint64_t>();
+    if (n > bytes_.size() - pos_) fail();
+    std::string s = bytes_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+
+private:
+  void take(void* out, std::size_t n) {
+    if (n > bytes_.size() - pos_) fail();
+    std::memcpy(out, bytes_.data() + pos_, n);
+    pos_ += n;
+  }
+  [[noreturn]] void fail() const { throw Error(name_, "the mesh importer process sent a malformed answer"); }
+  const std::string& bytes_;
+  const std::string& name_;
+  std::size_t pos_ = 0;
+};
+
+std::string serialize(const Mesh& m) {
+  Writer w;
+  w.put('M');
+  w.put_vector(m.positions);
+  w.put_vector(m.normals);
+  w.put_vector(m.faces);
+  w.put_vector(m.face_material);
+  w.put<std::uint64_t>(m.materials.size());
+  for (const MeshMaterial& mm : m.materials) {
+    w.put_string(mm.name);
+    w.put(mm.diffuse);
+    w.put(mm.emission);
+  }
+  return w.bytes();
+}
+
+Mesh deserialize(const std::string& bytes, const std::string& name) {
+  Reader r(bytes, name);
+  char tag = r.get<char>();
+  if (tag == 'E') throw Error(r.get_string());
+  if (tag != 'M') throw Error(name, "the mesh importer process sent a malformed answer");
+  Mesh m;
+  m.positions = r.get_vector<vec3>();
+  m.normals = r.get_vector<vec3>();
+  m.faces = r.get_vector<glm::uvec3>();
+  m.face_material = r.get_vector<std::uint32_t>();
+  auto materials = r.get<std::uint64_t>();
+  if (materials > 1u << 20) throw Error(name, "the mesh importer process sent a malformed answer");
+  for (std::uint64_t i = 0; i < materials; ++i) {
+    MeshMaterial mm;
+    mm.name = r.get_string();
+    mm.diffuse = r.get<vec3>();
+    mm.emission = r.get<vec3>();
+    m.materials.push_back(mm);
+  }
+  return m;
+}
+
+void write_all(int fd, const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+// Runs `load` in a child process; returns its mesh or throws its error, or an error of
+// our own if it crashed or ran past the time limit.
+Mesh load_isolated(const std::string& name, double limit_seconds, const std::function<Mesh()>& load) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw Error(name, std::string("cannot create a pipe: ") + std::strerror(errno));
+  std::fflush(nullptr);
+  pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw Error(name, std::string("cannot start the mesh importer process: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string answer;
+    try {
+      answer = serialize(load());
+    } catch (const std::exception& e) {
+      Writer w;
+      w.put('E');
+      w.put_string(e.what());
+      answer = w.bytes();
+    }
+    write_all(fds[1], answer);
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string bytes;
+  char chunk[1 << 16];
+  auto start = std::chrono::steady_clock::now();
+  bool timed_out = false;
+  while (true) {
+    double left = limit_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (left <= 0.0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    int ready = ::poll(&p, 1, static_cast<int>(std::min(left, 1.0) * 1000.0) + 1);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) continue;
+    ssize_t n = ::read(fds[0], chunk, sizeof(chunk));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.append(chunk, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out)
+    throw Error(name, fmt::format("the mesh importer (assimp) did not finish within {:.0f} s", limit_seconds));
+  if (WIFSIGNALED(status)) {
+    throw Error(name,
+                fmt::format("the mesh importer (assimp) crashed on this file ({}); the file is probably malformed",
+                            strsignal(WTERMSIG(status))));
+  }
+  return deserialize(bytes, name);
+}
+
+double time_limit(const std::filesystem::path& file) {
+  std::error_code ec;
+  auto size = std::filesystem::file_size(file, ec);
+  return 60.0 + (ec ? 0.0 : 4.0 * static_cast<double>(size) / 1e6);
+}
+
+}  // namespace
+
+Mesh load_mesh_from_memory(const std::string& bytes, const std::string& format_hint, const std::string& name) {
+  if (bytes.empty()) throw Error(name, "file is empty");
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, format_hint.c_str());
+  if (!scene) throw Error(name, importer_error(importer));
+  return convert(*scene, name);
+}
+
+Mesh load_mesh(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  return load_isolated(name, time_limit(file), [&] { return load_mesh_in_process(file); });
+}
+
+Mesh load_mesh_in_process(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw Error(name, "mesh file not found");
+  if (!std::filesystem::is_regular_file(file, ec)) throw Error(name, "is not a regular file");
+  if (std::filesystem::file_size(file, ec) == 0) throw Error(name, "file is empty");
+  if (lower(file.extension().string()) == ".gz") {
+    std::string inner = lower(file.stem().extension().string());
+    if (inner.empty()) throw Error(name, "gzipped file without an inner extension (such as .ply.gz)");
+    return load_mesh_from_memory(gunzip(read_file(file), name), inner.substr(1), name);
+  }
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(name, kImportFlags);
+  if (!scene) throw Error(name, importer_error(importer));
+  return convert(*scene, name);
+}
+
+}  // namespace ot

@@ -1,0 +1,37 @@
+// Mesh: triangles in object space as a loader produced them, with the file's materials.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+
+namespace ot {
+
+struct MeshMaterial {
+  std::string name;
+  vec3 diffuse{0.8f};
+  vec3 emission{0.0f};
+};
+
+struct Mesh {
+  std::vector<vec3> positions;
+  std::vector<vec3> normals;  // empty, or one per position
+  std::vector<glm::uvec3> faces;
+  std::vector<std::uint32_t> face_material;  // index into materials, one per face
+  std::vector<MeshMaterial> materials;       // at least one
+};
+
+// Loads OBJ (+MTL), PLY (ASCII, binary, gzipped), glTF 2.0 (.gltf/.glb) and the other
+// formats assimp reads. Throws ot::Error naming the file on any failure. Faces whose
+// indices are out of range are an error; faces that are not triangles are triangulated.
+// The import runs in a child process, so that a crash or hang of the importer on a
+// malformed file is an error too.
+Mesh load_mesh(const std::filesystem::path& file);
+// The same without the child process (for the fuzzers, which must see the importer's crashes).
+Mesh load_mesh_in_process(const std::filesystem::path& file);
+// From bytes in memory, in this process; `format_hint` is a file extension such as "ply".
+Mesh load_mesh_from_memory(const std::string& bytes, const std::string& format_hint, const std::string& name);
+
+}  // namespace ot

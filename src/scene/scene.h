@@ -1,0 +1,125 @@
+// Scene: camera, render settings, materials and objects as the scene file describes them,
+// plus the world-space geometry derived from them. Objects keep their own geometry and a
+// transform, so an object can be moved after loading (set_transform) and the world
+// geometry rebuilt without reloading anything.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "scene/mesh.h"
+
+namespace ot {
+
+enum class MaterialType : std::uint32_t { Diffuse = 0, Mirror = 1, Glass = 2 };
+
+struct Material {
+  std::string name;
+  MaterialType type = MaterialType::Diffuse;
+  vec3 albedo{0.8f};
+  vec3 emission{0.0f};
+  float ior = 1.5f;
+  bool emissive() const { return emission.x > 0.0f || emission.y > 0.0f || emission.z > 0.0f; }
+};
+
+struct Camera {
+  vec3 position{0.0f, 0.0f, 1.0f};
+  vec3 look_at{0.0f};
+  vec3 up{0.0f, 1.0f, 0.0f};
+  float fov_y = 39.3f;  // degrees
+  float near_clip = 0.0f;
+};
+
+struct RenderSettings {
+  int width = 600;
+  int height = 600;
+  int spp = 1000;
+  int max_depth = 8;
+  std::uint32_t seed = 0;
+};
+
+// Scale, then rotate about X, then Y, then Z (degrees), then translate.
+struct Transform {
+  vec3 scale{1.0f};
+  vec3 rotate_deg{0.0f};
+  vec3 translate{0.0f};
+  mat4 matrix() const;
+};
+
+inline constexpr std::uint32_t kNoMaterial = 0xFFFFFFFFu;
+
+struct Object {
+  enum class Kind { Sphere, Quad, Mesh };
+  Kind kind = Kind::Sphere;
+  std::string name;
+  std::uint32_t material = kNoMaterial;  // meshes: kNoMaterial keeps the file's materials
+  // Sphere and quad as written in the scene file (before `transform`).
+  vec3 center{0.0f};
+  float radius = 1.0f;
+  vec3 origin{0.0f};
+  vec3 edge_u{1.0f, 0.0f, 0.0f};
+  vec3 edge_v{0.0f, 1.0f, 0.0f};
+  // Mesh in object space; its materials were appended to the scene's at mesh_material_base.
+  std::shared_ptr<const Mesh> mesh;
+  std::uint32_t mesh_material_base = 0;
+  std::filesystem::path file;
+  Transform transform;
+};
+
+// One world-space triangle; `vertex_normals` is false for flat shading.
+struct WorldTriangle {
+  vec3 p[3];
+  vec3 n[3];
+  bool vertex_normals = false;
+  std::uint32_t material = 0;
+  std::uint32_t object = 0;
+};
+
+struct WorldSphere {
+  vec3 center;
+  float radius;
+  std::uint32_t material;
+  std::uint32_t object;
+};
+
+class Scene {
+public:
+  std::filesystem::path file;  // the scene file, for messages
+  Camera camera;
+  RenderSettings render;
+  vec3 background{0.0f};
+  std::vector<Material> materials;
+  std::vector<Object> objects;
+
+  // World-space geometry of all objects, in object order.
+  const std::vector<WorldTriangle>& triangles() const { return triangles_; }
+  const std::vector<WorldSphere>& spheres() const { return spheres_; }
+  // Which object each world triangle / sphere belongs to is stored with it; these give the
+  // range of an object's triangles.
+  std::uint32_t first_triangle(std::size_t object) const { return object_first_triangle_[object]; }
+  std::uint32_t triangle_count(std::size_t object) const;
+
+  // Recomputes the world geometry from the objects (call after adding objects).
+  void build_world();
+  // Moves one object; only its world geometry is recomputed.
+  void set_transform(std::size_t object, const Transform& t);
+  Aabb bounds() const;
+
+private:
+  void append_world(std::size_t object);
+  void write_world(std::size_t object, std::uint32_t first_triangle, std::uint32_t first_sphere);
+  std::vector<WorldTriangle> triangles_;
+  std::vector<WorldSphere> spheres_;
+  std::vector<std::uint32_t> object_first_triangle_;
+  std::vector<std::uint32_t> object_first_sphere_;
+};
+
+// Parses a scene file (JSON, see README); throws ot::Error naming the file, line and field.
+Scene load_scene(const std::filesystem::path& file);
+// The same from text already in memory; `file` names it in messages and anchors relative mesh paths.
+Scene parse_scene(const std::string& text, const std::filesystem::path& file);
+
+}  // namespace ot

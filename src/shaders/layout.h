@@ -1,0 +1,155 @@
+// The one definition of every GPU data layout (std430), read by C++ and by GLSL.
+// C++ includes it as a header (types from GLM); the shaders include it through the
+// embedded-source preprocessor. Rules that keep std430 and C++ equal: a vec3 is always
+// followed by a 4-byte scalar, and every struct with a vec3 is a multiple of 16 bytes.
+// tests/layout_test.cpp compares every offset and stride below with what the driver reports.
+#ifndef OCTRACE_LAYOUT_H
+#define OCTRACE_LAYOUT_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace ot::gpu {
+using glm::uvec2;
+using glm::vec3;
+using glm::vec4;
+using uint = std::uint32_t;
+#endif
+
+// Shader storage buffer binding points.
+#define OT_BINDING_PARAMS 0
+#define OT_BINDING_TRIANGLES 1
+#define OT_BINDING_NORMALS 2
+#define OT_BINDING_SPHERES 3
+#define OT_BINDING_MATERIALS 4
+#define OT_BINDING_LIGHTS 5
+#define OT_BINDING_NODES 6
+#define OT_BINDING_INDICES 7
+#define OT_BINDING_ACCUM 8
+#define OT_BINDING_COUNTERS 9
+#define OT_BINDING_RAYS 10
+#define OT_BINDING_HITS 11
+#define OT_BINDING_IDS 12
+
+// FrameParams.flags
+#define OT_FLAG_OBJECT_IDS 1u  // pathtrace.comp writes the object each pixel's camera ray hit
+
+#define OT_NO_PRIM 0xFFFFFFFFu
+#define OT_NO_OBJECT 0xFFFFFFFFu
+#define OT_OCTREE_INTERIOR 0xFFFFFF00u
+#define OT_BVH_INTERIOR 0xFFFFFFFFu
+
+#define OT_MAT_DIFFUSE 0u
+#define OT_MAT_MIRROR 1u
+#define OT_MAT_GLASS 2u
+
+#define OT_TRI_HAS_NORMALS 1u
+
+// Counter slots (uint each, summed per work group, then one atomic per group).
+#define OT_COUNTER_RAYS 0
+#define OT_COUNTER_RAYS_HIT 1
+#define OT_COUNTER_BAD_SAMPLES 2
+#define OT_COUNTER_TRUNCATED 3  // invocations whose loops the driver cut short (see intersect.glsl)
+#define OT_COUNTER_COUNT 4
+
+// Triangle for Moeller-Trumbore: v0 and the edges e1 = v1 - v0, e2 = v2 - v0.
+// A degenerate triangle is stored with e1 = e2 = 0, which no ray can hit.
+struct Triangle {
+  vec3 v0;
+  uint material;
+  vec3 e1;
+  uint object;
+  vec3 e2;
+  uint flags;  // OT_TRI_HAS_NORMALS
+};
+
+// Vertex normals of a triangle, each octahedron-encoded into two snorm16 (packSnorm2x16).
+struct TriangleNormals {
+  uint n0;
+  uint n1;
+  uint n2;
+  uint pad;
+};
+
+struct Sphere {
+  vec3 center;
+  float radius;
+  uint material;
+  uint object;
+  uint pad0;
+  uint pad1;
+};
+
+struct Material {
+  vec3 albedo;
+  uint type;  // OT_MAT_*
+  vec3 emission;
+  float ior;
+};
+
+// Emissive primitive; cdf is the inclusive running sum of power (area x luminance) / total.
+struct Light {
+  uint prim;
+  float cdf;
+};
+
+// Octree node: a leaf holds count primitives from prim_indices[first]; an interior node
+// has count = OT_OCTREE_INTERIOR | mask, its 8 children at nodes[first .. first + 7], child
+// i covering the octant (i & 4 ? upper x : lower x, i & 2 ? y, i & 1 ? z), and bit i of
+// mask set unless child i is an empty leaf.
+struct OctreeNode {
+  uint first;
+  uint count;
+};
+
+// BVH node: a leaf holds count primitives from prim_indices[first]; an interior node has
+// count == OT_BVH_INTERIOR and its children at nodes[first] and nodes[first + 1].
+struct BvhNode {
+  vec3 bmin;
+  uint first;
+  vec3 bmax;
+  uint count;
+};
+
+// Everything a dispatch needs besides the geometry; camera axes are pre-scaled so that
+// a pixel at NDC (x, y) in [-1, 1] looks along forward + x * right + y * up.
+struct FrameParams {
+  vec3 cam_position;
+  float near_clip;
+  vec3 cam_forward;
+  uint image_width;
+  vec3 cam_right;
+  uint image_height;
+  vec3 cam_up;
+  uint max_depth;
+  vec3 background;
+  uint seed;
+  vec3 accel_min;
+  uint num_triangles;
+  vec3 accel_max;
+  uint num_spheres;
+  uint num_lights;
+  float light_power;
+  uint selected_object;
+  uint flags;
+};
+
+// A ray of the ray-casting kernel, and its answer.
+struct RayQuery {
+  vec3 origin;
+  float tmin;
+  vec3 dir;
+  float tmax;
+};
+
+struct HitRecord {
+  float t;
+  uint prim;
+  float u;
+  float v;
+};
+
+#ifdef __cplusplus
+}  // namespace ot::gpu
+#endif
+#endif  // OCTRACE_LAYOUT_H

@@ -1,0 +1,101 @@
+// Next-event estimation: pick an emissive primitive in proportion to its power (area x
+// luminance of its emission), then a point on it; densities are per solid angle seen
+// from the shading point and include the pick. Spheres outside of which the point lies
+// are sampled by the cone they subtend, otherwise (and triangles) uniformly by area (GLSL only).
+
+struct LightSample {
+  vec3 point;
+  vec3 normal;    // outward (front) normal at the point
+  vec3 emission;  // radiance towards the shading point (0 from a back side)
+  float pdf;
+};
+
+float prim_area(uint prim) {
+  if (prim < params.num_triangles) return 0.5f * length(cross(triangles[prim].e1, triangles[prim].e2));
+  float r = spheres[prim - params.num_triangles].radius;
+  return 4.0f * OT_PI * r * r;
+}
+
+uint prim_material(uint prim) {
+  return prim < params.num_triangles ? triangles[prim].material : spheres[prim - params.num_triangles].material;
+}
+
+float light_pick_pmf(uint prim) {
+  return prim_area(prim) * luminance(materials[prim_material(prim)].emission) / params.light_power;
+}
+
+// Index of the first light whose cumulative probability exceeds u.
+uint light_pick(float u) {
+  uint lo = 0u;
+  uint hi = params.num_lights - 1u;
+  while (lo < hi) {
+    uint mid = (lo + hi) / 2u;
+    if (lights[mid].cdf > u) hi = mid; else lo = mid + 1u;
+  }
+  if (lo < hi) ot_loop_truncated = 1u;
+  return lo;
+}
+
+// 1 - cos of the half-angle a sphere of radius r at squared distance dist2 subtends, or
+// -1 when the point is inside.
+float sphere_one_minus_cos(float r, float dist2) {
+  float sin2 = r * r / dist2;
+  if (sin2 >= 1.0f) return -1.0f;
+  return sin2 / (1.0f + sqrt(1.0f - sin2));
+}
+
+float area_to_solid_angle(float pdf_area, vec3 p, vec3 point, vec3 normal) {
+  vec3 w = point - p;
+  float dist2 = dot(w, w);
+  float cos_l = abs(dot(normal, w)) / sqrt(dist2);
+  return cos_l > 0.0f ? pdf_area * dist2 / cos_l : 0.0f;
+}
+
+// Density with which sample_light would have produced `point` on prim from p.
+float light_pdf(uint prim, vec3 p, vec3 point, vec3 normal) {
+  float pmf = light_pick_pmf(prim);
+  if (prim >= params.num_triangles) {
+    Sphere sph = spheres[prim - params.num_triangles];
+    vec3 dc = sph.center - p;
+    float omc = sphere_one_minus_cos(sph.radius, dot(dc, dc));
+    if (omc > 0.0f) return pmf * pdf_uniform_cone(omc);
+  }
+  return pmf * area_to_solid_angle(1.0f / prim_area(prim), p, point, normal);
+}
+
+LightSample sample_light(vec3 p, float u_pick, vec2 u) {
+  LightSample ls;
+  uint prim = lights[light_pick(u_pick)].prim;
+  ls.emission = materials[prim_material(prim)].emission;
+  if (prim < params.num_triangles) {
+    Triangle tri = triangles[prim];
+    vec2 b = sample_uniform_triangle(u);
+    ls.point = tri.v0 + b.x * tri.e1 + b.y * tri.e2;
+    ls.normal = normalize(cross(tri.e1, tri.e2));
+  } else {
+    Sphere sph = spheres[prim - params.num_triangles];
+    vec3 dc = sph.center - p;
+    float dist2 = dot(dc, dc);
+    float omc = sphere_one_minus_cos(sph.radius, dist2);
+    if (omc > 0.0f) {
+      vec3 axis = dc / sqrt(dist2);
+      vec3 w = local_to_world(sample_uniform_cone(u, omc), axis);
+      // Where that direction meets the sphere; at the silhouette rounding may miss it, so
+      // fall back to the point of closest approach.
+      vec3 f = p - sph.center;
+      float b = -dot(f, w);
+      vec3 l = f + b * w;
+      float disc = max(0.0f, sph.radius * sph.radius - dot(l, l));
+      float c = dot(f, f) - sph.radius * sph.radius;
+      float q = b + sqrt(disc);
+      float t = c / q;
+      ls.point = p + t * w;
+    } else {
+      ls.point = sph.center + sph.radius * sample_uniform_sphere(u);
+    }
+    ls.normal = normalize(ls.point - sph.center);
+  }
+  if (dot(ls.normal, p - ls.point) <= 0.0f) ls.emission = vec3(0.0f);  // its back side
+  ls.pdf = light_pdf(prim, p, ls.point, ls.normal);
+  return ls;
+}

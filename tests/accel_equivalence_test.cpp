@@ -1,0 +1,103 @@
+// The proof that the accelerators are exact: for a million rays per mesh (random ones and
+// the special ones of test_scenes.h), the octree's and the BVH's closest hits, run on the
+// CPU through the very GLSL traversal code, equal brute force's bit for bit (same
+// primitive, same t); any-hit queries agree with them; and so after an object moves.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <thread>
+
+#include "accel/cpu_trace.h"
+#include "support/brute_reference.h"
+#include "support/test_scenes.h"
+
+namespace ot {
+namespace {
+
+std::vector<gpu::HitRecord> trace_all(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& rays) {
+  std::vector<gpu::HitRecord> out(rays.size());
+  unsigned n = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < n; ++t) {
+    threads.emplace_back([&, t] {
+      for (std::size_t i = t; i < rays.size(); i += n) out[i] = tracer.closest(rays[i]);
+    });
+  }
+  for (auto& th : threads) th.join();
+  return out;
+}
+
+// Half random rays, half special rays; OCTRACE_EQUIVALENCE_RAYS caps the count (the
+// sanitizer run in scripts/test.sh uses a tenth).
+std::vector<gpu::RayQuery> ray_set(const GpuScene& gpu, const Accel& octree, std::size_t count, std::uint32_t seed) {
+  if (const char* cap = std::getenv("OCTRACE_EQUIVALENCE_RAYS")) count = std::min<std::size_t>(count, std::stoul(cap));
+  Aabb bounds = octree.bounds;
+  std::vector<gpu::RayQuery> rays = test::random_rays(bounds, count / 2, seed);
+  std::vector<gpu::RayQuery> special = test::special_rays(gpu, octree, count - rays.size(), seed + 1);
+  rays.insert(rays.end(), special.begin(), special.end());
+  return rays;
+}
+
+void expect_equivalent(const GpuScene& gpu, std::size_t count, std::uint32_t seed) {
+  Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {});
+  std::vector<gpu::RayQuery> rays = ray_set(gpu, octree, count, seed);
+  test::BruteReference brute(gpu);
+  std::vector<gpu::HitRecord> expected = brute.closest_all(rays);
+  std::size_t hits = 0;
+  for (const gpu::HitRecord& h : expected) hits += h.prim != OT_NO_PRIM;
+  EXPECT_GT(hits, rays.size() / 10) << "too few rays hit to prove anything";
+  for (const Accel* accel : {&octree, &bvh}) {
+    CpuTracer tracer(gpu, *accel);
+    std::string diff = test::compare_hits(rays, expected, trace_all(tracer, rays), 0.0);
+    EXPECT_EQ(diff, "") << accel_name(accel->kind);
+    // Any-hit agrees with closest-hit, for the whole ray and for the part before the hit.
+    for (std::size_t i = 0; i < rays.size(); i += 97) {
+      gpu::RayQuery r = rays[i];
+      EXPECT_EQ(tracer.any(r), expected[i].prim != OT_NO_PRIM) << accel_name(accel->kind) << " ray " << i;
+      if (expected[i].prim != OT_NO_PRIM && expected[i].t > r.tmin * 1.01f + 1e-6f) {
+        r.tmax = std::nextafter(expected[i].t, 0.0f);
+        gpu::HitRecord shorter = brute.closest(r);
+        EXPECT_EQ(tracer.any(r), shorter.prim != OT_NO_PRIM) << accel_name(accel->kind) << " ray " << i;
+      }
+    }
+  }
+}
+
+TEST(AccelEquivalence, Bunny336) {
+  expect_equivalent(build_gpu_scene(test::mesh_scene("bunny/bunny_336.obj")), 1000000, 1);
+}
+TEST(AccelEquivalence, Deer) { expect_equivalent(build_gpu_scene(test::mesh_scene("deer/deer_1508.obj")), 1000000, 2); }
+TEST(AccelEquivalence, Dragon100k) {
+  expect_equivalent(build_gpu_scene(test::mesh_scene("dragon/dragon_100k.obj")), 1000000, 3);
+}
+TEST(AccelEquivalence, DegenerateSoup) {
+  expect_equivalent(build_gpu_scene(test::degenerate_soup_scene(20000, 4)), 1000000, 4);
+}
+
+TEST(AccelEquivalence, CornellSceneWithSpheres) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  GpuScene gpu = build_gpu_scene(s);
+  for (int i = 0; i < 40; ++i) {
+    gpu.spheres.push_back(
+        {vec3(50.0f + 12.0f * i, 100.0f + 9.0f * (i % 7), 300.0f - 5.0f * i), 3.0f + (i % 5) * 8.0f, 0u, 0u, 0u, 0u});
+  }
+  gpu.spheres.push_back({vec3(278, -1e5f, 280), 1e5f - 0.5f, 0u, 0u, 0u, 0u});  // a huge floor sphere
+  expect_equivalent(gpu, 200000, 5);
+}
+
+TEST(AccelEquivalence, AfterMovingAnObject) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  GpuScene gpu = build_gpu_scene(s);
+  Transform t = s.objects.back().transform;
+  t.translate += vec3(-60.0f, 80.0f, -40.0f);
+  t.rotate_deg.y += 45.0f;
+  s.set_transform(s.objects.size() - 1, t);
+  update_gpu_object(gpu, s, s.objects.size() - 1);
+  GpuScene fresh = build_gpu_scene(s);
+  ASSERT_EQ(fresh.triangles.size(), gpu.triangles.size());
+  for (std::size_t i = 0; i < gpu.triangles.size(); ++i) EXPECT_EQ(gpu.triangles[i].v0, fresh.triangles[i].v0);
+  expect_equivalent(gpu, 200000, 6);
+}
+
+}  // namespace
+}  // namespace ot

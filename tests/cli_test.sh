@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# octrace's command line end to end: bad input gets one line "octrace: error: ..." and
+# exit 1; renders write what was asked; Ctrl-C and SIGTERM keep the image and a
+# checkpoint, exit 130, and the checkpoint resumes; merge combines seeds.
+# Run by CTest with OCTRACE (the binary) and ROOT (the source tree) set.
+set -u
+O=$OCTRACE
+S=$ROOT/scenes/cornell-bunny.json
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_error DESCRIPTION EXPECTED-SUBSTRING COMMAND...
+expect_error() {
+  local desc=$1 want=$2
+  shift 2
+  "$@" > "$T/out" 2> "$T/err"
+  local rc=$?
+  [ $rc -eq 1 ] || { fail "$desc: exit $rc, expected 1 ($(head -c 300 "$T/err"))"; return; }
+  [ "$(grep -vc '^octrace: warning: ' "$T/err")" -eq 1 ] || { fail "$desc: expected one error line, got: $(cat "$T/err")"; return; }
+  grep -q '^octrace: error: ' "$T/err" || fail "$desc: no 'octrace: error:' prefix: $(cat "$T/err")"
+  grep -qF -- "$want" "$T/err" || fail "$desc: '$want' not in: $(cat "$T/err")"
+}
+
+small=(--width 32 --height 24 --spp 2 -q)
+
+# Flags and files.
+expect_error "no command" "subcommand is required" "$O"
+expect_error "unknown flag" "--bogus" "$O" render "$S" --bogus
+expect_error "unknown command" "frobnicate" "$O" frobnicate
+expect_error "missing scene" "nonexistent.json: cannot open scene file" "$O" render "$T/nonexistent.json"
+printf '{\n  "camera": {"position": [0, 0, 1],\n    "look_at": [0, 0 0]}\n}\n' > "$T/bad.json"
+expect_error "malformed JSON names the line" "bad.json:3: invalid JSON" "$O" render "$T/bad.json"
+printf '{"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]},\n "render": {"widht": 5}}\n' > "$T/field.json"
+expect_error "unknown field names line and field" "field.json:2: render.widht: unknown field" "$O" render "$T/field.json"
+expect_error "unknown accelerator" "unknown accelerator \"kdtree\"" "$O" render "$S" --accel kdtree "${small[@]}"
+expect_error "zero spp" "--spp" "$O" render "$S" --spp 0
+expect_error "negative width" "--width" "$O" render "$S" --width -3
+expect_error "unknown output format" "unknown image format" "$O" render "$S" --out "$T/x.bmp" "${small[@]}"
+expect_error "output folder missing" "folder does not exist" "$O" render "$S" --out "$T/no/such/dir/x.png" "${small[@]}"
+expect_error "unknown tone mapping" "unknown tone mapping" "$O" render "$S" --tonemap filmic "${small[@]}"
+expect_error "resume from a non-checkpoint" "not an octrace checkpoint" "$O" render "$S" --resume "$S" "${small[@]}"
+expect_error "stats of a missing scene" "cannot open scene file" "$O" stats "$T/none.json"
+expect_error "no OpenGL 4.3" "needs OpenGL 4.3" env MESA_GL_VERSION_OVERRIDE=3.3 "$O" render "$S" "${small[@]}"
+
+# Help and version.
+"$O" --help > "$T/help" 2>&1 || fail "--help exited non-zero"
+grep -q "render" "$T/help" || fail "--help does not list render"
+"$O" --version | grep -q "^octrace [0-9]" || fail "--version"
+
+# Renders to each format, with statistics.
+for ext in png exr pfm; do
+  "$O" render "$S" --out "$T/img.$ext" --stats "$T/stats.json" "${small[@]}" || fail "render to .$ext"
+  [ -s "$T/img.$ext" ] || fail "no .$ext written"
+  [ -s "$T/img.$ext.ckpt" ] || fail "no checkpoint beside .$ext"
+done
+for key in seconds setup_seconds spp width height rays rays_hit rays_per_second accel triangles spheres build_seconds gpu_bytes renderer; do
+  grep -q "\"$key\"" "$T/stats.json" || fail "stats.json lacks $key"
+done
+"$O" stats "$S" --json > "$T/octree.json" || fail "stats --json"
+for key in triangles spheres nodes leaves empty_leaves height references max_leaf bytes build_seconds skipped_degenerate; do
+  grep -q "\"$key\"" "$T/octree.json" || fail "stats --json lacks $key"
+done
+"$O" stats "$S" --accel bvh > /dev/null || fail "stats --accel bvh"
+
+# Warnings, where rendering can go on.
+"$O" render "$ROOT/scenes/cornell-empty.json" --out "$T/e.png" "${small[@]}" 2> "$T/err" || fail "empty box"
+printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}}\n' > "$T/empty.json"
+"$O" render "$T/empty.json" --out "$T/e2.png" "${small[@]}" 2> "$T/err" || fail "empty scene must render"
+grep -q "no objects" "$T/err" || fail "empty scene: no warning ($(cat "$T/err"))"
+printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 10]}, "materials": {"m": {}},\n "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}]}\n' > "$T/away.json"
+"$O" render "$T/away.json" --out "$T/a.png" --max-depth 0 "${small[@]}" 2> "$T/err" || fail "camera looking away must render"
+grep -q "no ray hit anything" "$T/err" || fail "camera looking away: no warning ($(cat "$T/err"))"
+
+# Interruption: the image so far and a checkpoint, exit 130, then resume to completion.
+for sig in INT TERM; do
+  "$O" render "$S" --width 48 --height 48 --spp 1000000 --out "$T/int.png" --stats "$T/int.json" > /dev/null 2>&1 &
+  pid=$!
+  sleep 4
+  kill -s $sig $pid
+  wait $pid
+  rc=$?
+  [ $rc -eq 130 ] || fail "SIG$sig: exit $rc, expected 130"
+  [ -s "$T/int.png" ] || fail "SIG$sig: no image written"
+  [ -s "$T/int.png.ckpt" ] || fail "SIG$sig: no checkpoint written"
+  grep -q '"interrupted": true' "$T/int.json" || fail "SIG$sig: stats do not say interrupted"
+done
+done_spp=$(sed -n 's/.*"spp": \([0-9]*\).*/\1/p' "$T/int.json")
+[ "${done_spp:-0}" -ge 1 ] || fail "interrupted render did no pass"
+"$O" render "$S" --width 48 --height 48 --spp $((done_spp + 2)) --resume "$T/int.png.ckpt" --out "$T/res.png" --stats "$T/res.json" -q \
+  || fail "resume"
+grep -q "\"spp\": $((done_spp + 2))" "$T/res.json" || fail "resumed render did not reach its spp"
+
+# Merge: two seeds combine; a mismatch is refused.
+"$O" render "$S" --seed 1 --out "$T/m1.pfm" "${small[@]}" && "$O" render "$S" --seed 2 --out "$T/m2.pfm" "${small[@]}" || fail "seed renders"
+"$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/merged.png" 2> /dev/null || fail "merge"
+[ -s "$T/merged.png" ] || fail "merge wrote nothing"
+expect_error "merge of the same seed" "repeats seed" "$O" merge "$T/m1.pfm.ckpt" "$T/m1.pfm.ckpt" --out "$T/x.png"
+"$O" render "$S" --seed 3 --width 16 --height 16 --spp 1 -q --out "$T/m3.pfm" || fail "small render"
+expect_error "merge of different sizes" "is 16x16" "$O" merge "$T/m1.pfm.ckpt" "$T/m3.pfm.ckpt" --out "$T/x.png"
+
+if [ $failures -gt 0 ]; then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all command-line checks passed"

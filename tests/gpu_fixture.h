@@ -1,0 +1,20 @@
+// One headless OpenGL context for the whole GPU test binary, and small render helpers.
+#pragma once
+#include "gpu/context.h"
+#include "render/renderer.h"
+
+namespace ot::test {
+
+gpu::HeadlessContext& gl();
+
+// Renders `spp` passes of scene with the accelerator; returns the mean image.
+Image render(Scene& scene, AccelKind accel, int spp, RenderCounters* counters = nullptr);
+
+struct Stats {
+  double mean = 0.0;
+  double standard_error = 0.0;  // of the mean, from the spread of pixel values
+};
+// Statistics of the luminance-free channel average over the pixels in [x0, x1) x [y0, y1).
+Stats region_stats(const Image& img, int x0, int y0, int x1, int y1);
+
+}  // namespace ot::test

@@ -1,0 +1,157 @@
+// layout.h is the one definition of the GPU structs; this test asks the driver where it
+// put every member and array element (program introspection) and compares with C++'s
+// offsetof and sizeof. A member added on one side only, or laid out differently, fails here.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <map>
+
+#include "gpu/shader_source.h"
+#include "gpu_fixture.h"
+
+namespace ot {
+namespace {
+
+struct Member {
+  std::size_t offset;
+  std::size_t struct_size;
+};
+
+#define OT_MEMBER(S, m)                                \
+  {                                                    \
+#S "." #m, { offsetof(gpu::S, m), sizeof(gpu::S) } \
+  }
+
+const std::map<std::string, Member> kCpp = {
+    OT_MEMBER(Triangle, v0),
+    OT_MEMBER(Triangle, material),
+    OT_MEMBER(Triangle, e1),
+    OT_MEMBER(Triangle, object),
+    OT_MEMBER(Triangle, e2),
+    OT_MEMBER(Triangle, flags),
+    OT_MEMBER(TriangleNormals, n0),
+    OT_MEMBER(TriangleNormals, n1),
+    OT_MEMBER(TriangleNormals, n2),
+    OT_MEMBER(TriangleNormals, pad),
+    OT_MEMBER(Sphere, center),
+    OT_MEMBER(Sphere, radius),
+    OT_MEMBER(Sphere, material),
+    OT_MEMBER(Sphere, object),
+    OT_MEMBER(Sphere, pad0),
+    OT_MEMBER(Sphere, pad1),
+    OT_MEMBER(Material, albedo),
+    OT_MEMBER(Material, type),
+    OT_MEMBER(Material, emission),
+    OT_MEMBER(Material, ior),
+    OT_MEMBER(Light, prim),
+    OT_MEMBER(Light, cdf),
+    OT_MEMBER(OctreeNode, first),
+    OT_MEMBER(OctreeNode, count),
+    OT_MEMBER(BvhNode, bmin),
+    OT_MEMBER(BvhNode, first),
+    OT_MEMBER(BvhNode, bmax),
+    OT_MEMBER(BvhNode, count),
+    OT_MEMBER(RayQuery, origin),
+    OT_MEMBER(RayQuery, tmin),
+    OT_MEMBER(RayQuery, dir),
+    OT_MEMBER(RayQuery, tmax),
+    OT_MEMBER(HitRecord, t),
+    OT_MEMBER(HitRecord, prim),
+    OT_MEMBER(HitRecord, u),
+    OT_MEMBER(HitRecord, v),
+    OT_MEMBER(FrameParams, cam_position),
+    OT_MEMBER(FrameParams, near_clip),
+    OT_MEMBER(FrameParams, cam_forward),
+    OT_MEMBER(FrameParams, image_width),
+    OT_MEMBER(FrameParams, cam_right),
+    OT_MEMBER(FrameParams, image_height),
+    OT_MEMBER(FrameParams, cam_up),
+    OT_MEMBER(FrameParams, max_depth),
+    OT_MEMBER(FrameParams, background),
+    OT_MEMBER(FrameParams, seed),
+    OT_MEMBER(FrameParams, accel_min),
+    OT_MEMBER(FrameParams, num_triangles),
+    OT_MEMBER(FrameParams, accel_max),
+    OT_MEMBER(FrameParams, num_spheres),
+    OT_MEMBER(FrameParams, num_lights),
+    OT_MEMBER(FrameParams, light_power),
+    OT_MEMBER(FrameParams, selected_object),
+    OT_MEMBER(FrameParams, flags),
+};
+
+// One unsized array per struct type (named a_<struct>), all read so that every member is active.
+const char* kStructs[] = {"Triangle",   "TriangleNormals", "Sphere",   "Material",  "Light",
+                          "OctreeNode", "BvhNode",         "RayQuery", "HitRecord", "FrameParams"};
+
+std::string probe_source() {
+  std::string src = "#version 430\nlayout(local_size_x = 1) in;\n";
+  src += std::string(gpu::shader_text("layout.h"));
+  int binding = 0;
+  for (const char* s : kStructs) {
+    src +=
+        "layout(std430, binding = " + std::to_string(binding++) + ") buffer B" + s + " { " + s + " a_" + s + "[]; };\n";
+  }
+  src += "layout(std430, binding = 15) buffer Out { uint sink[]; };\nvoid main() { uint h = 0u;\n";
+  return src;
+}
+
+TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
+  test::gl();
+  // Touch every member of every struct so that the driver keeps them all.
+  std::string src = probe_source();
+  for (const auto& [name, m] : kCpp) {
+    auto dot = name.find('.');
+    src += "  h += floatBitsToUint(float(a_" + name.substr(0, dot) + "[gl_GlobalInvocationID.x]." +
+           name.substr(dot + 1) + "));\n";
+  }
+  src += "  sink[0] = h;\n}\n";
+  // vec3 members need a component for float(): make the probe pick .x of them.
+  for (const char* v :
+       {".v0", ".e1", ".e2", ".center", ".albedo", ".emission", ".bmin", ".bmax", ".origin", ".dir", ".cam_position",
+        ".cam_forward", ".cam_right", ".cam_up", ".background", ".accel_min", ".accel_max"}) {
+    std::string from = std::string(v) + "))", to = std::string(v) + ".x))";
+    for (std::size_t p = src.find(from); p != std::string::npos; p = src.find(from, p + to.size()))
+      src.replace(p, from.size(), to);
+  }
+  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+  const char* text = src.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  char log[4096] = {};
+  glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+  ASSERT_TRUE(ok) << log;
+  GLuint program = glCreateProgram();
+  glAttachShader(program, shader);
+  glLinkProgram(program);
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  ASSERT_TRUE(ok);
+
+  GLint count = 0;
+  glGetProgramInterfaceiv(program, GL_BUFFER_VARIABLE, GL_ACTIVE_RESOURCES, &count);
+  std::map<std::string, bool> seen;
+  for (GLint i = 0; i < count; ++i) {
+    char name[256];
+    glGetProgramResourceName(program, GL_BUFFER_VARIABLE, static_cast<GLuint>(i), sizeof(name), nullptr, name);
+    const GLenum props[] = {GL_OFFSET, GL_TOP_LEVEL_ARRAY_STRIDE};
+    GLint values[2] = {0, 0};
+    glGetProgramResourceiv(program, GL_BUFFER_VARIABLE, static_cast<GLuint>(i), 2, props, 2, nullptr, values);
+    std::string n = name;  // e.g. "a_Triangle[0].e1"
+    if (n == "sink[0]") continue;
+    auto bracket = n.find("[0].");
+    ASSERT_TRUE(bracket != std::string::npos && n.rfind("a_", 0) == 0) << n;
+    std::string key = n.substr(2, bracket - 2) + "." + n.substr(bracket + 4);
+    auto it = kCpp.find(key);
+    ASSERT_NE(it, kCpp.end()) << key << " is in GLSL but not in this test's table (or in the C++ struct)";
+    EXPECT_EQ(static_cast<std::size_t>(values[0]), it->second.offset) << key << ": offset";
+    EXPECT_EQ(static_cast<std::size_t>(values[1]), it->second.struct_size) << key << ": array stride vs sizeof";
+    seen[key] = true;
+  }
+  for (const auto& [name, m] : kCpp) EXPECT_TRUE(seen[name]) << name << " was not reported by the driver";
+  glDeleteProgram(program);
+  glDeleteShader(shader);
+}
+
+}  // namespace
+}  // namespace ot

@@ -1,0 +1,143 @@
+// octree.cpp: the tree's invariants. Every primitive that touches a leaf's cell is in
+// that leaf, every primitive in a leaf touches its (widened) cell, interior nodes hold no
+// primitives, degenerate triangles never enter, and the statistics count what is there.
+#include <gtest/gtest.h>
+
+#include "accel/accel.h"
+#include "accel/overlap.h"
+#include "support/test_scenes.h"
+
+namespace ot {
+namespace {
+
+struct Cell {
+  std::uint32_t node;
+  Aabb box;
+  std::uint32_t depth;
+};
+
+std::vector<Cell> leaves_of(const Accel& a) {
+  std::vector<Cell> leaves, stack{{0u, a.bounds, 0u}};
+  while (!stack.empty()) {
+    Cell c = stack.back();
+    stack.pop_back();
+    const gpu::OctreeNode& n = a.octree_nodes[c.node];
+    if (n.count < OT_OCTREE_INTERIOR) {
+      leaves.push_back(c);
+      continue;
+    }
+    vec3 mid = c.box.center();
+    for (unsigned k = 0; k < 8; ++k) {
+      Aabb b;
+      b.min = vec3(k & 4u ? mid.x : c.box.min.x, k & 2u ? mid.y : c.box.min.y, k & 1u ? mid.z : c.box.min.z);
+      b.max = vec3(k & 4u ? c.box.max.x : mid.x, k & 2u ? c.box.max.y : mid.y, k & 1u ? c.box.max.z : mid.z);
+      // The occupancy mask says which children are non-empty leaves or interior nodes.
+      const gpu::OctreeNode& child = a.octree_nodes[n.first + k];
+      EXPECT_EQ(((n.count >> k) & 1u) != 0u, child.count != 0u);
+      stack.push_back({n.first + k, b, c.depth + 1});
+    }
+  }
+  return leaves;
+}
+
+bool touches(const GpuScene& s, std::uint32_t prim, const Aabb& box) {
+  if (prim >= s.triangles.size()) {
+    const gpu::Sphere& sp = s.spheres[prim - s.triangles.size()];
+    return sphere_overlaps_box(sp.center, sp.radius, box);
+  }
+  const gpu::Triangle& t = s.triangles[prim];
+  return triangle_overlaps_box(t.v0, t.v0 + t.e1, t.v0 + t.e2, box);
+}
+
+void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
+  Accel a = build_octree(gpu, params);
+  std::vector<Cell> leaves = leaves_of(a);
+  std::uint64_t refs = 0, interior = 0;
+  for (const gpu::OctreeNode& n : a.octree_nodes) interior += n.count >= OT_OCTREE_INTERIOR;
+  EXPECT_EQ(a.stats.nodes, 1 + 8 * interior);
+  EXPECT_EQ(a.stats.leaves, leaves.size());
+  const float margin =
+      1e-5f * std::max(max_component(a.bounds.extent()),
+                       std::max(max_component(glm::abs(a.bounds.min)), max_component(glm::abs(a.bounds.max))));
+  std::uint32_t height = 0;
+  for (const Cell& c : leaves) {
+    const gpu::OctreeNode& n = a.octree_nodes[c.node];
+    refs += n.count;
+    height = std::max(height, c.depth);
+    EXPECT_LE(c.depth, static_cast<std::uint32_t>(params.max_depth));
+    std::vector<bool> in_leaf(gpu.prim_count(), false);
+    Aabb wide{c.box.min - vec3(2 * margin), c.box.max + vec3(2 * margin)};
+    for (std::uint32_t k = 0; k < n.count; ++k) {
+      std::uint32_t prim = a.prim_indices[n.first + k];
+      ASSERT_LT(prim, gpu.prim_count());
+      EXPECT_TRUE(gpu.valid_prim(prim));
+      EXPECT_TRUE(touches(gpu, prim, wide)) << "prim " << prim << " does not touch its leaf";
+      in_leaf[prim] = true;
+    }
+    for (std::uint32_t prim = 0; prim < gpu.prim_count(); ++prim) {
+      if (gpu.valid_prim(prim) && touches(gpu, prim, c.box)) {
+        EXPECT_TRUE(in_leaf[prim]) << "prim " << prim << " missing from a leaf";
+      }
+    }
+  }
+  EXPECT_EQ(a.stats.references, refs);
+  EXPECT_EQ(a.stats.height, height);
+  EXPECT_EQ(a.stats.bytes, a.octree_nodes.size() * 8 + a.prim_indices.size() * 4);
+  EXPECT_EQ(a.stats.skipped_degenerate, gpu.degenerate);
+}
+
+TEST(Octree, InvariantsOnTheBunnyScene) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  GpuScene gpu = build_gpu_scene(s);
+  check_invariants(gpu, {});
+  check_invariants(gpu, {2, 6, 1});
+  check_invariants(gpu, {16, 3, 2});
+}
+
+TEST(Octree, InvariantsWithSpheresAndDegenerateTriangles) {
+  Scene soup = test::degenerate_soup_scene(400, 3);
+  GpuScene gpu = build_gpu_scene(soup);
+  gpu.materials.push_back({vec3(0.5f), OT_MAT_DIFFUSE, vec3(0.0f), 1.5f});
+  for (int i = 0; i < 50; ++i)
+    gpu.spheres.push_back({vec3(-1.0f + 0.04f * i, 0.3f, 0.0f), 0.01f + 0.005f * i, 0u, 0u, 0u, 0u});
+  check_invariants(gpu, {4, 8, 0});
+}
+
+TEST(Octree, EmptyAndAllDegenerateScenes) {
+  GpuScene empty;
+  Accel a = build_octree(empty, {});
+  ASSERT_EQ(a.octree_nodes.size(), 1u);
+  EXPECT_EQ(a.octree_nodes[0].count, 0u);
+  Scene soup = test::degenerate_soup_scene(6, 1);  // kinds 0-5: all degenerate
+  GpuScene gpu = build_gpu_scene(soup);
+  Accel b = build_octree(gpu, {});
+  EXPECT_EQ(b.stats.skipped_degenerate, 6u);
+  EXPECT_EQ(b.stats.references, 0u);
+}
+
+TEST(Octree, StopsAtTheLimits) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  GpuScene gpu = build_gpu_scene(s);
+  EXPECT_EQ(build_octree(gpu, {8, 0, 0}).stats.nodes, 1u);  // depth 0: the root alone
+  Accel a = build_octree(gpu, {1 << 20, 16, 0});            // leaves may hold everything
+  EXPECT_EQ(a.stats.nodes, 1u);
+  EXPECT_EQ(a.stats.references, gpu.prim_count());
+  EXPECT_LE(build_octree(gpu, {8, 5, 0}).stats.height, 5u);
+}
+
+TEST(Octree, SameTreeWithAnyNumberOfThreads) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-deer.json");
+  GpuScene gpu = build_gpu_scene(s);
+  Accel one = build_octree(gpu, {8, 16, 1}), two = build_octree(gpu, {8, 16, 2}), many = build_octree(gpu, {8, 16, 7});
+  for (const Accel* other : {&two, &many}) {
+    ASSERT_EQ(one.octree_nodes.size(), other->octree_nodes.size());
+    EXPECT_TRUE(std::equal(one.prim_indices.begin(), one.prim_indices.end(), other->prim_indices.begin()));
+    for (std::size_t i = 0; i < one.octree_nodes.size(); ++i) {
+      EXPECT_EQ(one.octree_nodes[i].first, other->octree_nodes[i].first);
+      EXPECT_EQ(one.octree_nodes[i].count, other->octree_nodes[i].count);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ot

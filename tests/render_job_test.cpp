@@ -1,0 +1,115 @@
+// render_job.cpp: a stopped render writes its image and checkpoint, a resumed render
+// equals an uninterrupted one bit for bit, renders with different seeds merge into the
+// image of all their samples, and the statistics file holds every field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "gpu_fixture.h"
+#include "render/checkpoint.h"
+#include "render/render_job.h"
+
+namespace ot {
+namespace {
+
+std::filesystem::path temp(const std::string& name) { return std::filesystem::temp_directory_path() / name; }
+
+RenderJob small_job(const std::string& out, int spp, std::uint32_t seed = 0) {
+  test::gl();  // the job makes its own context; the fixture's stays current afterwards
+  RenderJob job;
+  job.scene = std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json";
+  job.out = temp(out);
+  job.width = 40;
+  job.height = 30;
+  job.spp = spp;
+  job.seed = seed;
+  job.tile = 16;
+  return job;
+}
+
+TEST(RenderJob, InterruptedThenResumedEqualsUninterrupted) {
+  std::atomic<bool> never{false}, stop{false};
+  RenderReport whole = run_render_job(small_job("whole.pfm", 6), never, nullptr);
+  EXPECT_FALSE(whole.interrupted);
+  EXPECT_EQ(whole.spp, 6);
+
+  RenderJob part = small_job("part.pfm", 6);
+  RenderReport first = run_render_job(part, stop, [&](int done, int, double, std::uint64_t) { stop = done >= 2; });
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_EQ(first.spp, 2);
+  ASSERT_TRUE(std::filesystem::exists(temp("part.pfm")));  // the image so far
+  Checkpoint partial = read_checkpoint(temp("part.pfm.ckpt"));
+  EXPECT_EQ(partial.spp, 2u);
+
+  RenderJob resume = small_job("resumed.pfm", 6);
+  resume.resume = temp("part.pfm.ckpt");
+  RenderReport second = run_render_job(resume, never, nullptr);
+  EXPECT_EQ(second.spp, 6);
+  Checkpoint a = read_checkpoint(temp("whole.pfm.ckpt")), b = read_checkpoint(temp("resumed.pfm.ckpt"));
+  EXPECT_EQ(a.accum, b.accum);
+  EXPECT_EQ(a.rays, b.rays);
+  EXPECT_EQ(read_pfm(temp("whole.pfm")).pixels, read_pfm(temp("resumed.pfm")).pixels);
+}
+
+TEST(RenderJob, ResumeRefusesAnotherRender) {
+  std::atomic<bool> never{false};
+  run_render_job(small_job("base.pfm", 1), never, nullptr);
+  RenderJob other_seed = small_job("x.pfm", 3, 5);
+  other_seed.resume = temp("base.pfm.ckpt");
+  EXPECT_THROW(run_render_job(other_seed, never, nullptr), Error);
+  RenderJob other_size = small_job("x.pfm", 3);
+  other_size.width = 41;
+  other_size.resume = temp("base.pfm.ckpt");
+  EXPECT_THROW(run_render_job(other_size, never, nullptr), Error);
+}
+
+TEST(RenderJob, MergedSeedsAreTheImageOfAllSamples) {
+  std::atomic<bool> never{false};
+  run_render_job(small_job("s1.pfm", 2, 1), never, nullptr);
+  run_render_job(small_job("s2.pfm", 4, 2), never, nullptr);
+  Checkpoint a = read_checkpoint(temp("s1.pfm.ckpt")), b = read_checkpoint(temp("s2.pfm.ckpt"));
+  Checkpoint m = merge_checkpoints({a, b}, {"s1", "s2"});
+  EXPECT_EQ(m.spp, 6u);
+  Image ia = a.image(), ib = b.image(), im = m.image();
+  for (std::size_t i = 0; i < im.pixels.size(); ++i) {
+    vec3 expect = (2.0f * ia.pixels[i] + 4.0f * ib.pixels[i]) / 6.0f;
+    EXPECT_NEAR(im.pixels[i].x, expect.x, 1e-5f * (1.0f + expect.x));
+  }
+}
+
+TEST(RenderJob, StatisticsFileHasEveryField) {
+  std::atomic<bool> never{false};
+  RenderJob job = small_job("stats.png", 2);
+  job.stats = temp("stats.json");
+  job.accel = AccelKind::Bvh;
+  run_render_job(job, never, nullptr);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(temp("stats.json")));
+  for (const char* key : {"seconds", "setup_seconds", "spp", "width", "height", "rays", "rays_hit", "rays_per_second",
+                          "accel", "triangles", "spheres", "build_seconds", "gpu_bytes", "renderer", "bad_samples"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["accel"], "bvh");
+  EXPECT_EQ(j["spp"], 2);
+  EXPECT_EQ(j["triangles"], 348);
+  EXPECT_GT(j["rays_hit"].get<double>(), 0.0);
+  EXPECT_LE(j["rays_hit"].get<double>(), j["rays"].get<double>());
+  EXPECT_NEAR(j["rays_per_second"].get<double>(), j["rays_hit"].get<double>() / j["seconds"].get<double>(), 1.0);
+}
+
+TEST(RenderJob, BadInputIsAnError) {
+  std::atomic<bool> never{false};
+  RenderJob bad_ext = small_job("out.bmp", 1);
+  EXPECT_THROW(run_render_job(bad_ext, never, nullptr), Error);
+  RenderJob missing = small_job("out.png", 1);
+  missing.scene = "/nonexistent.json";
+  EXPECT_THROW(run_render_job(missing, never, nullptr), Error);
+  RenderJob huge = small_job("out.png", 1);
+  huge.width = huge.height = 30000;
+  EXPECT_THROW(run_render_job(huge, never, nullptr), Error);
+}
+
+}  // namespace
+}  // namespace ot

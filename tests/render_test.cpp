@@ -1,0 +1,202 @@
+// The path tracer against known answers, on whatever GPU EGL gives (llvmpipe in CI):
+// furnaces whose radiance is exact, direct light from sphere and polygon lights against
+// their analytic irradiance, error falling as 1/sqrt(spp), determinism, accelerators
+// agreeing, and the ray counters and NaN guard.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "gpu_fixture.h"
+#include "support/test_scenes.h"
+
+namespace ot {
+namespace {
+
+using test::region_stats;
+using test::render;
+
+std::string box_quads(const char* material) {
+  // The cube [-1, 1]^3, every face's front (edge_u x edge_v) inside.
+  return fmt::format(R"(
+    {{"type": "quad", "origin": [-1, -1, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0], "material": "{0}"}},
+    {{"type": "quad", "origin": [-1, 1, -1], "edge_u": [2, 0, 0], "edge_v": [0, 0, 2], "material": "{0}"}},
+    {{"type": "quad", "origin": [-1, -1, -1], "edge_u": [0, 2, 0], "edge_v": [0, 0, 2], "material": "{0}"}},
+    {{"type": "quad", "origin": [1, -1, -1], "edge_u": [0, 0, 2], "edge_v": [0, 2, 0], "material": "{0}"}},
+    {{"type": "quad", "origin": [-1, -1, -1], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0], "material": "{0}"}},
+    {{"type": "quad", "origin": [-1, -1, 1], "edge_u": [0, 2, 0], "edge_v": [2, 0, 0], "material": "{0}"}})",
+                     material);
+}
+
+Scene furnace_box(double albedo, double emission, int max_depth, int size, std::uint32_t seed = 0) {
+  return test::scene_from_json(fmt::format(R"({{
+    "camera": {{"position": [0, 0, 0.3], "look_at": [0.2, -0.1, -1], "fov_y": 70}},
+    "render": {{"width": {2}, "height": {2}, "max_depth": {3}, "seed": {4}}},
+    "materials": {{"wall": {{"albedo": [{0}, {0}, {0}], "emission": [{1}, {1}, {1}]}}}},
+    "objects": [{5}]}})",
+                                           albedo, emission, size, max_depth, seed, box_quads("wall")));
+}
+
+double furnace_answer(double albedo, double emission, int max_depth) {
+  return emission * (1.0 - std::pow(albedo, max_depth + 1)) / (1.0 - albedo);
+}
+
+void expect_converges(const test::Stats& s, double exact, const char* what) {
+  EXPECT_NEAR(s.mean, exact, 4.0 * s.standard_error + 1e-5 * exact)
+      << what << ": mean " << s.mean << " +- " << s.standard_error << ", exact " << exact;
+}
+
+TEST(Render, ClosedEmittingBoxConvergesToLeOverOneMinusRho) {
+  for (auto [albedo, depth] : {std::pair{0.5, 8}, std::pair{0.8, 40}}) {
+    Scene s = furnace_box(albedo, 1.0, depth, 32);
+    Image img = render(s, AccelKind::Octree, 64);
+    test::Stats st = region_stats(img, 0, 0, 32, 32);
+    expect_converges(st, furnace_answer(albedo, 1.0, depth), "furnace");
+    EXPECT_LT(st.standard_error, 0.01 * st.mean);
+  }
+}
+
+TEST(Render, DepthZeroSeesOnlyEmission) {
+  Scene s = furnace_box(0.9, 2.5, 0, 16);
+  Image img = render(s, AccelKind::Bvh, 2);
+  for (const vec3& p : img.pixels) EXPECT_EQ(p, vec3(2.5f));
+}
+
+Scene furnace_sphere(const char* material, int max_depth) {
+  return test::scene_from_json(fmt::format(R"({{
+    "camera": {{"position": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 40}},
+    "render": {{"width": 32, "height": 32, "max_depth": {1}}},
+    "background": [1, 1, 1],
+    "materials": {{"diffuse": {{"albedo": [0.5, 0.5, 0.5]}}, "mirror": {{"type": "mirror", "albedo": [0.7, 0.7, 0.7]}},
+                   "glass": {{"type": "glass", "ior": 1.5}}}},
+    "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "{0}"}}]}})",
+                                           material, max_depth));
+}
+
+TEST(Render, ConvexObjectsUnderUniformSky) {
+  // A convex diffuse or mirror object sees only the sky: exactly albedo x sky.
+  Scene d = furnace_sphere("diffuse", 3);
+  Image img = render(d, AccelKind::Octree, 4);
+  EXPECT_NEAR(region_stats(img, 12, 12, 20, 20).mean, 0.5, 1e-5);
+  EXPECT_NEAR(region_stats(img, 0, 0, 2, 2).mean, 1.0, 1e-6);
+  Scene m = furnace_sphere("mirror", 3);
+  EXPECT_NEAR(region_stats(render(m, AccelKind::Bvh, 4), 12, 12, 20, 20).mean, 0.7, 1e-5);
+}
+
+TEST(Render, GlassConservesEnergyUnderUniformSky) {
+  // Clear glass neither adds nor removes light: the sky seen through it is the sky.
+  Scene g = furnace_sphere("glass", 64);
+  Image img = render(g, AccelKind::Octree, 128);
+  expect_converges(region_stats(img, 9, 9, 23, 23), 1.0, "glass furnace");
+}
+
+// Radiance of a diffuse plane (albedo rho) at a point p, lit by a light above: rho / pi x E.
+// The view is narrow enough (0.02 degrees) that E varies by under 1e-6 across the image.
+Scene plane_with_light(const std::string& light, vec3 target, int size, int spp_seed) {
+  return test::scene_from_json(fmt::format(R"({{
+    "camera": {{"position": [2.5, 2, 1.5], "look_at": [{0}, {1}, {2}], "fov_y": 0.02}},
+    "render": {{"width": {3}, "height": {3}, "max_depth": 1, "seed": {4}}},
+    "materials": {{"floor": {{"albedo": [0.6, 0.6, 0.6]}}, "lamp": {{"albedo": [0, 0, 0], "emission": [4, 4, 4]}}}},
+    "objects": [{{"type": "quad", "origin": [-50, 0, -50], "edge_u": [0, 0, 100], "edge_v": [100, 0, 0], "material": "floor"}},
+                {5}]}})",
+                                           target.x, target.y, target.z, size, spp_seed, light));
+}
+
+TEST(Render, SphereLightMatchesAnalyticIrradiance) {
+  // E = pi Le sin^2(alpha) straight below a sphere: L = rho Le (r / h)^2.
+  Scene s = plane_with_light(R"({"type": "sphere", "center": [0, 1.2, 0], "radius": 0.25, "material": "lamp"})",
+                             vec3(0.0f), 8, 1);
+  Image img = render(s, AccelKind::Octree, 512);
+  expect_converges(region_stats(img, 0, 0, 8, 8), 0.6 * 4.0 * (0.25 / 1.2) * (0.25 / 1.2), "sphere light");
+}
+
+// Lambert's formula: irradiance at p (normal n) from a polygon of radiance le.
+double polygon_irradiance(glm::dvec3 p, glm::dvec3 n, const std::vector<glm::dvec3>& poly, double le) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    glm::dvec3 a = glm::normalize(poly[i] - p), b = glm::normalize(poly[(i + 1) % poly.size()] - p);
+    sum += std::acos(glm::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::dot(n, glm::normalize(glm::cross(a, b)));
+  }
+  return 0.5 * le * std::abs(sum);
+}
+
+TEST(Render, TriangleAndQuadLightsMatchLambertsFormula) {
+  const glm::dvec3 target(0.15, 0.0, 0.05);
+  const std::vector<glm::dvec3> tri{{-0.3, 1.0, -0.2}, {0.1, 1.0, 0.5}, {0.4, 1.0, -0.3}};  // faces down
+  const std::string tri_light = R"({"type": "mesh", "file": "../tests/data/light_triangle.obj", "material": "lamp"})";
+  Scene t = plane_with_light(tri_light, vec3(target), 8, 2);
+  double exact_t = 0.6 / M_PI * polygon_irradiance(target, {0, 1, 0}, tri, 4.0);
+  expect_converges(region_stats(render(t, AccelKind::Bvh, 512), 0, 0, 8, 8), exact_t, "triangle light");
+
+  const std::vector<glm::dvec3> quad{{-0.2, 0.8, -0.3}, {-0.2, 0.8, 0.3}, {0.3, 0.8, 0.3}, {0.3, 0.8, -0.3}};
+  Scene q = plane_with_light(
+      R"({"type": "quad", "origin": [-0.2, 0.8, -0.3], "edge_u": [0.5, 0, 0], "edge_v": [0, 0, 0.6], "material": "lamp"})",
+      vec3(target), 8, 3);
+  double exact_q = 0.6 / M_PI * polygon_irradiance(target, {0, 1, 0}, quad, 4.0);
+  expect_converges(region_stats(render(q, AccelKind::Octree, 512), 0, 0, 8, 8), exact_q, "quad light");
+}
+
+TEST(Render, LightsEmitFromTheirFrontOnly) {
+  // The same quad turned up (edges swapped): the floor below gets nothing.
+  Scene q = plane_with_light(
+      R"({"type": "quad", "origin": [-0.2, 0.8, -0.3], "edge_u": [0, 0, 0.6], "edge_v": [0.5, 0, 0], "material": "lamp"})",
+      vec3(0.0f), 4, 4);
+  EXPECT_EQ(region_stats(render(q, AccelKind::Octree, 16), 0, 0, 4, 4).mean, 0.0);
+}
+
+TEST(Render, ErrorFallsAsOneOverSqrtSpp) {
+  const double exact = furnace_answer(0.5, 1.0, 6);
+  auto rmse = [&](int spp, std::uint32_t seed) {
+    Scene s = furnace_box(0.5, 1.0, 6, 48, seed);
+    Image img = render(s, AccelKind::Octree, spp);
+    double sum = 0.0;
+    for (const vec3& p : img.pixels) sum += (static_cast<double>(p.x) - exact) * (static_cast<double>(p.x) - exact);
+    return std::sqrt(sum / img.pixels.size());
+  };
+  double ratio = rmse(4, 1) / rmse(64, 2);
+  EXPECT_GT(ratio, 3.4) << "16x the samples should quarter the error";
+  EXPECT_LT(ratio, 4.7) << "16x the samples should quarter the error";
+}
+
+TEST(Render, SameSeedSameImageBitForBit) {
+  Scene a = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  a.render.width = a.render.height = 24;
+  Image first = render(a, AccelKind::Octree, 3), second = render(a, AccelKind::Octree, 3);
+  EXPECT_EQ(first.pixels, second.pixels);
+  a.render.seed = 99;
+  EXPECT_NE(render(a, AccelKind::Octree, 3).pixels, first.pixels);
+}
+
+TEST(Render, AcceleratorsRenderTheSameImage) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  s.render.width = s.render.height = 24;
+  Image none = render(s, AccelKind::None, 2), octree = render(s, AccelKind::Octree, 2),
+        bvh = render(s, AccelKind::Bvh, 2);
+  EXPECT_EQ(none.pixels, octree.pixels);
+  EXPECT_EQ(none.pixels, bvh.pixels);
+}
+
+TEST(Render, CountersCountEveryRay) {
+  RenderCounters c;
+  Scene zero = furnace_box(0.5, 1.0, 0, 16);
+  render(zero, AccelKind::Octree, 3, &c);
+  EXPECT_EQ(c.rays, 16u * 16u * 3u);  // camera rays only, all hit the closed box
+  EXPECT_EQ(c.rays_hit, c.rays);
+  Scene one = furnace_box(0.5, 1.0, 1, 16);
+  render(one, AccelKind::Octree, 3, &c);
+  // Camera + bounce ray always, a shadow ray unless the light sample lies in the surface's own plane.
+  EXPECT_GE(c.rays, 2u * 16u * 16u * 3u);
+  EXPECT_LE(c.rays, 3u * 16u * 16u * 3u);
+  EXPECT_EQ(c.rays_hit, c.rays);
+  EXPECT_EQ(c.bad_samples, 0u);
+}
+
+TEST(Render, NonFiniteSamplesAreDroppedAndCounted) {
+  Scene s = furnace_box(0.5, 1.0, 2, 16);
+  s.materials[0].emission = vec3(std::numeric_limits<float>::infinity());
+  RenderCounters c;
+  Image img = render(s, AccelKind::Octree, 2, &c);
+  EXPECT_EQ(c.bad_samples, 16u * 16u * 2u);
+  for (const vec3& p : img.pixels) EXPECT_TRUE(finite(p));
+}
+
+}  // namespace
+}  // namespace ot

@@ -1,0 +1,197 @@
+// scene_json.cpp: the scene format as the README gives it, and its errors (file, line, field).
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "support/test_scenes.h"
+
+namespace ot {
+namespace {
+
+const char* kFull = R"({
+  "camera": {"position": [1, 2, 3], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov_y": 45, "near_clip": 0.5},
+  "render": {"width": 320, "height": 240, "spp": 16, "max_depth": 3, "seed": 7},
+  "background": [0.1, 0.2, 0.3],
+  // comments are allowed
+  "materials": {
+    "white": {"type": "diffuse", "albedo": [0.8, 0.8, 0.8]},
+    "lamp": {"type": "diffuse", "albedo": [0, 0, 0], "emission": [5, 5, 5]},
+    "chrome": {"type": "mirror", "albedo": [0.9, 0.9, 0.9]},
+    "water": {"type": "glass", "ior": 1.33}
+  },
+  "objects": [
+    {"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "chrome"},
+    {"type": "quad", "origin": [-1, 0, -1], "edge_u": [2, 0, 0], "edge_v": [0, 0, 2], "material": "white"},
+    {"type": "mesh", "file": "../assets/models/bunny/bunny_336.obj", "material": "water",
+     "transform": {"scale": 2, "rotate_deg": [0, 90, 0], "translate": [0, 1, 0]}}
+  ]
+})";
+
+TEST(SceneJson, ParsesEveryField) {
+  test::asset("bunny/bunny_336.obj");
+  Scene s = test::scene_from_json(kFull);
+  EXPECT_EQ(s.camera.position, vec3(1, 2, 3));
+  EXPECT_EQ(s.camera.up, vec3(0, 0, 1));
+  EXPECT_FLOAT_EQ(s.camera.fov_y, 45.0f);
+  EXPECT_FLOAT_EQ(s.camera.near_clip, 0.5f);
+  EXPECT_EQ(s.render.width, 320);
+  EXPECT_EQ(s.render.height, 240);
+  EXPECT_EQ(s.render.spp, 16);
+  EXPECT_EQ(s.render.max_depth, 3);
+  EXPECT_EQ(s.render.seed, 7u);
+  EXPECT_EQ(s.background, vec3(0.1f, 0.2f, 0.3f));
+  ASSERT_EQ(s.materials.size(), 4u);
+  EXPECT_EQ(s.materials[3].type, MaterialType::Glass);
+  EXPECT_FLOAT_EQ(s.materials[3].ior, 1.33f);
+  EXPECT_EQ(s.materials[3].albedo, vec3(1.0f));  // glass defaults to no tint
+  EXPECT_TRUE(s.materials[1].emissive());
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_EQ(s.spheres().size(), 1u);
+  EXPECT_EQ(s.triangles().size(), 2u + 336u);
+  EXPECT_EQ(s.objects[2].transform.scale, vec3(2.0f));
+}
+
+TEST(SceneJson, Defaults) {
+  Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]}})");
+  EXPECT_EQ(s.camera.up, vec3(0, 1, 0));
+  EXPECT_FLOAT_EQ(s.camera.fov_y, 39.3f);
+  EXPECT_EQ(s.render.width, 600);
+  EXPECT_EQ(s.render.height, 600);
+  EXPECT_EQ(s.render.max_depth, 8);
+  EXPECT_EQ(s.background, vec3(0.0f));
+  EXPECT_TRUE(s.objects.empty());
+}
+
+// The message of the error parsing `json` throws.
+std::string error_of(const std::string& json) {
+  try {
+    test::scene_from_json(json);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const std::string kCam = R"("camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]})";
+
+TEST(SceneJson, SyntaxErrorNamesTheLine) {
+  std::string msg = error_of("{\n  \"camera\": {\n    \"position\": [0, 0, 1],\n    \"look_at\": [0, 0 0]\n  }\n}");
+  EXPECT_NE(msg.find("inline-test.json:4:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("invalid JSON"), std::string::npos) << msg;
+}
+
+TEST(SceneJson, UnknownFieldNamesLineAndPath) {
+  std::string msg = error_of("{" + kCam + ",\n \"render\": {\"width\": 10,\n \"sppp\": 4}}");
+  EXPECT_NE(msg.find("inline-test.json:3: render.sppp: unknown field"), std::string::npos) << msg;
+}
+
+TEST(SceneJson, WrongTypes) {
+  EXPECT_NE(error_of("{" + kCam + R"(, "render": {"width": "wide"}})").find("render.width: expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "background": [1, 2]})").find("background: expected an array of 3 numbers"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"camera": {"position": [0, 0, "x"], "look_at": [0, 0, 0]}})")
+                .find("camera.position[2]: expected a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("[1, 2]").find("expected an object"), std::string::npos);
+}
+
+TEST(SceneJson, MissingFields) {
+  EXPECT_NE(error_of("{}").find("missing field \"camera\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"camera": {"position": [0, 0, 1]}})").find("camera: missing field \"look_at\""),
+            std::string::npos);
+  std::string msg =
+      error_of("{" + kCam + R"(, "objects": [{"type": "sphere", "center": [0, 0, 0], "material": "m"}]})");
+  EXPECT_NE(msg.find("objects[0]: missing field \"radius\""), std::string::npos) << msg;
+}
+
+TEST(SceneJson, UnknownMaterialListsTheDefinedOnes) {
+  std::string msg = error_of("{" + kCam + R"(, "materials": {"red": {}, "blue": {}},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+                 "material": "green"}]})");
+  EXPECT_NE(msg.find(":3: objects[0].material: unknown material \"green\" (defined: red, blue)"), std::string::npos)
+      << msg;
+}
+
+TEST(SceneJson, AbsurdValues) {
+  EXPECT_NE(error_of("{" + kCam + R"(, "render": {"width": -5}})").find("render.width: -5 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "render": {"width": 100000}})").find("out of range"), std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "render": {"spp": 0}})").find("render.spp"), std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "render": {"spp": 1e12}})").find("render.spp: expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "render": {"seed": 5000000000}})").find("render.seed"), std::string::npos);
+  EXPECT_NE(error_of(R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0], "fov_y": 180}})").find("camera.fov_y"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"camera": {"position": [0, 0, 0], "look_at": [0, 0, 0]}})").find("camera looks nowhere"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"camera": {"position": [0, 0, 0], "look_at": [0, 1, 0]}})").find("camera.up"),
+            std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "materials": {"m": {"albedo": [2, 0, 0]}}})").find("materials.m.albedo[0]"),
+            std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "materials": {"m": {"type": "mirror", "ior": 1.5}}})").find("only glass"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("{" + kCam + R"(, "materials": {"m": {"type": "metal"}}})").find("unknown material type \"metal\""),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(
+          "{" + kCam +
+          R"(, "materials": {"m": {}}, "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 0, "material": "m"}]})")
+          .find("objects[0].radius: must be positive"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(
+          "{" + kCam +
+          R"(, "materials": {"m": {}}, "objects": [{"type": "quad", "origin": [0, 0, 0], "edge_u": [1, 0, 0], "edge_v": [2, 0, 0], "material": "m"}]})")
+          .find("parallel"),
+      std::string::npos);
+  EXPECT_NE(error_of("{" + kCam + R"(, "objects": [{"type": "cone"}]})").find("unknown object type \"cone\""),
+            std::string::npos);
+}
+
+TEST(SceneJson, DuplicateFieldIsAnError) {
+  std::string msg = error_of(R"({"camera": {"position": [0, 0, 1], "position": [0, 0, 2], "look_at": [0, 0, 0]}})");
+  EXPECT_NE(msg.find("camera.position: field given twice"), std::string::npos) << msg;
+}
+
+TEST(SceneJson, MeshErrorsNameTheMeshFileAndTheObject) {
+  std::string msg = error_of("{" + kCam + R"(, "objects": [{"type": "mesh", "file": "no-such-file.obj"}]})");
+  EXPECT_NE(msg.find("no-such-file.obj: mesh file not found"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("objects[0]"), std::string::npos) << msg;
+}
+
+TEST(SceneJson, MeshWithoutMaterialKeepsTheFilesMaterials) {
+  test::asset("cornell/CornellBox-Original.obj");
+  Scene s = test::scene_from_json(
+      "{" + kCam + R"(, "objects": [{"type": "mesh", "file": "../assets/models/cornell/CornellBox-Original.obj"}]})");
+  bool found_light = false, found_red = false;
+  for (const WorldTriangle& t : s.triangles()) {
+    const Material& m = s.materials[t.material];
+    found_light = found_light || m.emissive();
+    found_red = found_red || (m.albedo.x > 0.6f && m.albedo.y < 0.1f);
+  }
+  EXPECT_TRUE(found_light);
+  EXPECT_TRUE(found_red);
+}
+
+TEST(SceneJson, FileErrors) {
+  EXPECT_THROW(load_scene("/nonexistent/scene.json"), Error);
+  try {
+    load_scene(OCTRACE_SCENE_DIR);
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos);
+  }
+  EXPECT_NE(error_of("").find("invalid JSON"), std::string::npos);
+  EXPECT_NE(error_of("{\"camera\": {\"position\": [0, 0, 1], \"look_at\": [0, 0").find("invalid JSON"),
+            std::string::npos);
+}
+
+TEST(SceneJson, ShippedScenesLoad) {
+  for (const char* name : {"cornell-bunny.json", "cornell-deer.json", "cornell-hubble.json", "cornell-dragon.json",
+                           "cornell-empty.json"}) {
+    EXPECT_NO_THROW(load_scene(std::string(OCTRACE_SCENE_DIR) + "/" + name)) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ot

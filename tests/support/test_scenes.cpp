@@ -1,0 +1,217 @@
+#include "support/test_scenes.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+namespace ot::test {
+
+Scene scene_from_json(const std::string& json) {
+  return parse_scene(json, std::filesystem::path(OCTRACE_SCENE_DIR) / "inline-test.json");
+}
+
+std::string asset(const std::string& relative) {
+  std::filesystem::path p = std::filesystem::path(OCTRACE_ASSET_DIR) / relative;
+  if (!std::filesystem::exists(p)) {
+    ADD_FAILURE() << p << " is missing: run scripts/get-assets.sh first";
+    throw std::runtime_error("missing asset " + p.string());
+  }
+  return p.string();
+}
+
+Scene mesh_scene(const std::string& asset_relative) {
+  asset(asset_relative);
+  return scene_from_json(fmt::format(R"({{"camera": {{"position": [0, 0, 5], "look_at": [0, 0, 0]}},
+    "materials": {{"m": {{"albedo": [0.5, 0.5, 0.5]}}}},
+    "objects": [{{"type": "mesh", "file": "../assets/models/{}", "material": "m"}}]}})",
+                                     asset_relative));
+}
+
+Scene degenerate_soup_scene(int count, std::uint32_t seed) {
+  auto mesh = std::make_shared<Mesh>();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> pos(-1.0f, 1.0f), small(-0.05f, 0.05f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < count; ++i) {
+    vec3 a(pos(rng), pos(rng), pos(rng));
+    vec3 b = a + vec3(small(rng), small(rng), small(rng)) * 4.0f;
+    vec3 c = a + vec3(small(rng), small(rng), small(rng)) * 4.0f;
+    switch (i % 10) {
+      case 0:
+        c = b;
+        break;  // two equal vertices
+      case 1:   // collinear, exactly: on a grid where every difference is exact
+        a = glm::round(a * 1024.0f) / 1024.0f;
+        b = a + vec3(1.0f, 2.0f, 3.0f) / 64.0f;
+        c = a + vec3(2.0f, 4.0f, 6.0f) / 64.0f;
+        break;
+      case 2:
+        b = a;
+        c = a;
+        break;  // a point
+      case 3:
+        b.x = nan;
+        break;  // NaN
+      case 4:
+        c.y = kInf;
+        break;  // infinite
+      case 5:
+        b = a + vec3(1e-30f, 0, 0);
+        c = a + vec3(0, 1e-30f, 0);
+        break;  // area underflows
+      default:
+        break;
+    }
+    auto base = static_cast<std::uint32_t>(mesh->positions.size());
+    mesh->positions.insert(mesh->positions.end(), {a, b, c});
+    mesh->faces.emplace_back(base, base + 1, base + 2);
+    mesh->face_material.push_back(0);
+  }
+  mesh->materials.push_back({"soup", vec3(0.5f), vec3(0.0f)});
+  Scene scene;
+  scene.materials.push_back({"m"});
+  Object o;
+  o.kind = Object::Kind::Mesh;
+  o.mesh = mesh;
+  o.material = 0;
+  o.name = "soup";
+  scene.objects.push_back(o);
+  scene.build_world();
+  return scene;
+}
+
+std::vector<gpu::RayQuery> random_rays(const Aabb& bounds, std::size_t count, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const vec3 c = bounds.center(), e = bounds.extent() * 0.75f;
+  std::vector<gpu::RayQuery> rays;
+  rays.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    vec3 o = c + e * vec3(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
+    float z = 2 * u(rng) - 1, phi = 2 * kPi * u(rng), r = std::sqrt(std::max(0.0f, 1 - z * z));
+    vec3 d(r * std::cos(phi), r * std::sin(phi), z);
+    // Some rays aim at the scene so that many hit; the rest go anywhere.
+    if (i % 2 == 0)
+      d = glm::normalize(c + bounds.extent() * 0.4f * vec3(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1) - o);
+    rays.push_back({o, 0.0f, d, kInf});
+  }
+  return rays;
+}
+
+namespace {
+
+// The boxes of the octree's interior nodes, found by walking it from the root.
+std::vector<Aabb> interior_boxes(const Accel& octree) {
+  std::vector<Aabb> boxes;
+  if (octree.octree_nodes.empty()) return boxes;
+  std::vector<std::pair<std::uint32_t, Aabb>> stack{{0u, octree.bounds}};
+  while (!stack.empty()) {
+    auto [index, box] = stack.back();
+    stack.pop_back();
+    const gpu::OctreeNode& n = octree.octree_nodes[index];
+    if (n.count < OT_OCTREE_INTERIOR) continue;
+    boxes.push_back(box);
+    vec3 mid = box.center();
+    for (unsigned c = 0; c < 8; ++c) {
+      Aabb b;
+      b.min = vec3(c & 4u ? mid.x : box.min.x, c & 2u ? mid.y : box.min.y, c & 1u ? mid.z : box.min.z);
+      b.max = vec3(c & 4u ? box.max.x : mid.x, c & 2u ? box.max.y : mid.y, c & 1u ? box.max.z : mid.z);
+      stack.push_back({n.first + c, b});
+    }
+  }
+  return boxes;
+}
+
+}  // namespace
+
+std::vector<gpu::RayQuery> special_rays(const GpuScene& scene, const Accel& octree, std::size_t count,
+                                        std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<Aabb> boxes = interior_boxes(octree);
+  if (boxes.empty()) boxes.push_back(octree.bounds);
+  const Aabb root = octree.bounds;
+  auto pick_box = [&] { return boxes[std::uniform_int_distribution<std::size_t>(0, boxes.size() - 1)(rng)]; };
+  auto random_dir = [&] {
+    float z = 2 * u(rng) - 1, phi = 2 * kPi * u(rng), r = std::sqrt(std::max(0.0f, 1 - z * z));
+    return vec3(r * std::cos(phi), r * std::sin(phi), z);
+  };
+  auto point_in = [&](const Aabb& b) { return b.min + b.extent() * vec3(u(rng), u(rng), u(rng)); };
+  const float zeros[] = {0.0f, -0.0f, 1e-30f, -1e-30f, 1e-45f, -1e-45f, 1e-7f};
+  std::vector<gpu::RayQuery> rays;
+  rays.reserve(count);
+  for (std::size_t i = 0; rays.size() < count; ++i) {
+    Aabb box = pick_box();
+    vec3 mid = box.center();
+    vec3 o = point_in(box);
+    vec3 d = random_dir();
+    float tmin = 0.0f, tmax = kInf;
+    int axis = static_cast<int>(i / 7 % 3);
+    switch (i % 7) {
+      case 0:  // origin on a splitting plane, direction in that plane (+0 or -0 across it)
+        o[axis] = mid[axis];
+        d[axis] = zeros[i / 21 % 7];
+        break;
+      case 1:  // axis-parallel ray with exact zeros elsewhere, origin outside the root
+        d = vec3(zeros[i / 7 % 2]);
+        d[axis] = i / 21 % 2 ? 1.0f : -1.0f;
+        o[axis] = d[axis] > 0 ? root.min[axis] - 1.0f : root.max[axis] + 1.0f;
+        break;
+      case 2: {  // along an edge of a node's cell (two coordinates on planes)
+        int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        o[a1] = u(rng) < 0.5f ? box.min[a1] : mid[a1];
+        o[a2] = u(rng) < 0.5f ? box.max[a2] : mid[a2];
+        d = vec3(0.0f);
+        d[axis] = u(rng) < 0.5f ? 1.0f : -1.0f;
+        o[axis] = d[axis] > 0 ? root.min[axis] - 0.5f : root.max[axis] + 0.5f;
+        break;
+      }
+      case 3: {  // through a mesh vertex
+        const gpu::Triangle& t =
+            scene.triangles[std::uniform_int_distribution<std::size_t>(0, scene.triangles.size() - 1)(rng)];
+        vec3 target = i % 2 ? t.v0 : t.v0 + t.e1;
+        o = point_in(root);
+        d = glm::normalize(target - o);
+        break;
+      }
+      case 4:  // a clipped t range
+        tmin = u(rng) * glm::length(root.extent()) * 0.3f;
+        tmax = tmin + u(rng) * glm::length(root.extent()) * 0.5f;
+        break;
+      case 5:  // tiny direction components, not renormalised so that they survive
+        d[axis] = zeros[2 + i / 7 % 5];
+        break;
+      default:  // origin at a cell corner, pointing anywhere
+        o = vec3(i % 2 ? box.min.x : mid.x, i % 3 ? box.min.y : mid.y, i % 5 ? mid.z : box.max.z);
+        break;
+    }
+    if (glm::length(d) == 0.0f || !finite(d)) continue;
+    rays.push_back({o, tmin, d, tmax});
+  }
+  return rays;
+}
+
+std::string compare_hits(const std::vector<gpu::RayQuery>& rays, const std::vector<gpu::HitRecord>& expected,
+                         const std::vector<gpu::HitRecord>& actual, double rel_tol, std::size_t* mismatches) {
+  std::string report;
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const gpu::HitRecord &e = expected[i], &a = actual[i];
+    bool same = e.prim == a.prim && (e.prim == OT_NO_PRIM || std::abs(double(e.t) - double(a.t)) <=
+                                                                 rel_tol * std::max(1e-30, std::abs(double(e.t))));
+    if (same) continue;
+    if (++bad <= 5) {
+      const gpu::RayQuery& r = rays[i];
+      report += fmt::format(
+          "\n  ray {}: o=({:.9g},{:.9g},{:.9g}) d=({:.9g},{:.9g},{:.9g}) [{:g},{:g}]: expected prim {} t={:.9g}, got "
+          "prim {} t={:.9g}",
+          i, r.origin.x, r.origin.y, r.origin.z, r.dir.x, r.dir.y, r.dir.z, r.tmin, r.tmax, e.prim, e.t, a.prim, a.t);
+    }
+  }
+  if (mismatches) *mismatches = bad;
+  return bad ? fmt::format("{} of {} rays differ:{}", bad, rays.size(), report) : "";
+}
+
+}  // namespace ot::test
