@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
-  clang clang-format libclang-rt-dev
+  clang clang-format libclang-rt-dev clang-16 libclang-rt-16-dev
   libglfw3-dev libepoxy-dev libegl-dev libgl-dev libglm-dev libimgui-dev
   libassimp-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libstb-dev libopenexr-dev
@@ -14,6 +14,7 @@ packages=(
   xvfb xauth xdotool x11-utils imagemagick
   python3 python3-matplotlib
   libembree-dev
+  libopenmesh-apps
 )
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi

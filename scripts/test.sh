@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what octrace needs, builds it, and runs every test: formatting, the release
 # suite (CPU tests, GPU tests on whatever EGL gives -- Mesa's llvmpipe on machines
-# without a GPU --, shader validation, the command line end to end), then the CPU-side
-# suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# without a GPU --, shader validation, the command line end to end and on bad input), then
+# the CPU-side suite again under AddressSanitizer + UndefinedBehaviorSanitizer, then a
+# short smoke run of every libFuzzer target.
 # Usage: scripts/test.sh            (CI runs exactly this: .ci/run)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +12,7 @@ scripts/get-assets.sh
 jobs=$(nproc)
 
 echo "== clang-format"
-files=$(git ls-files 'src/*.cpp' 'src/*.h' 'tests/*.cpp' 'tests/*.h' 'bench/*.cpp' 'bench/*.h' 'fuzz/*.cpp' 2>/dev/null || true)
+files=$(git ls-files 'src/*.cpp' 'src/*.h' 'tests/*.cpp' 'tests/*.h' 'bench/*.cpp' 'bench/*.h' 'fuzz/*.cpp' 'fuzz/*.h' 2>/dev/null || true)
 [ -z "$files" ] || clang-format --dry-run --Werror $files
 
 echo "== release build and tests"
@@ -25,4 +26,8 @@ cmake --build --preset asan -j "$jobs"
 # The equivalence proof runs a million rays per mesh in the release suite; under the
 # sanitizers a tenth of that exercises the same code paths.
 OCTRACE_EQUIVALENCE_RAYS=100000 ctest --preset asan -j "$jobs"
+
+echo "== libFuzzer targets (clang 16): build, and a short smoke run of each (FUZZING.md)"
+# The full runs (10 minutes a target) are scripts/fuzz.sh without --smoke, not CI.
+scripts/fuzz.sh --smoke
 echo "== all tests passed"

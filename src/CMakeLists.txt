@@ -5,6 +5,7 @@ add_library(octrace_core STATIC
   scene/scene.cpp
   scene/scene_json.cpp
   scene/load_mesh.cpp
+  scene/mesh_order.cpp
   scene/gpu_scene.cpp
   accel/accel.cpp
   accel/overlap.cpp
@@ -24,7 +25,7 @@ target_link_libraries(octrace_core
 set(OCTRACE_SHADERS
   prelude.glsl layout.h buffers.glsl rng.glsl sampling.glsl normals.glsl intersect.glsl accel.glsl
   trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
-  pathtrace.comp raycast.comp)
+  pathtrace.comp raycast.comp tonemap.glsl display_resolve.comp display.vert display.frag)
 set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)
 list(TRANSFORM OCTRACE_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/ OUTPUT_VARIABLE shader_paths)
 list(JOIN OCTRACE_SHADERS "," shader_list)
@@ -50,16 +51,62 @@ add_library(octrace_gpu STATIC
 )
 target_link_libraries(octrace_gpu PUBLIC octrace_core PkgConfig::EPOXY)
 
+# octrace_bench: `octrace bench` -- Table 6.2 of the thesis, ray casting beside Embree, the
+# scaling series, the octree sweep. Embree (libembree-dev) is an optional outside reference.
+add_library(octrace_bench STATIC
+  bench/machine.cpp
+  bench/extrapolate.cpp
+  bench/scenes.cpp
+  bench/runner.cpp
+  bench/report.cpp
+  bench/plot.cpp
+  bench/bench.cpp
+  bench/sweep.cpp
+)
+target_link_libraries(octrace_bench PUBLIC octrace_gpu)
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  target_sources(octrace_bench PRIVATE bench/embree_ref.cpp)
+  target_link_libraries(octrace_bench PRIVATE embree)
+  target_compile_definitions(octrace_bench PUBLIC OCTRACE_HAVE_EMBREE=1)
+else()
+  message(STATUS "Embree 3 not found (libembree-dev): octrace bench runs without its CPU reference")
+endif()
+
 add_executable(octrace
   app/main.cpp
   app/commands.cpp
   app/options.cpp
   app/progress.cpp
   app/cmd_render.cpp
+  app/stop_signal.cpp
   app/cmd_stats.cpp
   app/cmd_raycast.cpp
   app/cmd_merge.cpp
   app/cmd_shaders.cpp
+  app/cmd_bench.cpp
 )
 target_compile_definitions(octrace PRIVATE OCTRACE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(octrace PRIVATE octrace_gpu CLI11::CLI11)
+target_link_libraries(octrace PRIVATE octrace_gpu octrace_bench CLI11::CLI11)
+
+# octrace_viewer: the interactive viewer (`octrace view`): GLFW window, Dear ImGui panel.
+if(OCTRACE_BUILD_VIEWER)
+  add_library(octrace_viewer STATIC
+    viewer/orbit_camera.cpp
+    viewer/view_state.cpp
+    viewer/object_edit.cpp
+    viewer/picking.cpp
+    viewer/gestures.cpp
+    viewer/frame_budget.cpp
+    viewer/screenshot.cpp
+    viewer/display.cpp
+    viewer/panel.cpp
+    viewer/window.cpp
+    viewer/app.cpp
+    viewer/app_input.cpp
+  )
+  target_link_libraries(octrace_viewer PUBLIC octrace_gpu PRIVATE glfw PkgConfig::IMGUI ${CMAKE_DL_LIBS})
+  target_sources(octrace PRIVATE app/cmd_view.cpp)
+  target_compile_definitions(octrace PRIVATE OCTRACE_HAS_VIEWER)
+  target_link_libraries(octrace PRIVATE octrace_viewer)
+endif()

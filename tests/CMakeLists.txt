@@ -35,6 +35,15 @@ add_executable(octrace_cpu_tests
 target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main PkgConfig::STB)
 gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
 
+# The fuzzers' kept corpora and crashers, and the bad files of tests/data/bad, through the
+# product's loaders (FUZZING.md); also run under AddressSanitizer + UBSan.
+include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
+add_executable(octrace_fuzz_replay fuzz_replay_test.cpp)
+target_link_libraries(octrace_fuzz_replay PRIVATE octrace_fuzz_targets GTest::gtest_main)
+target_compile_definitions(octrace_fuzz_replay PRIVATE
+  OCTRACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz" OCTRACE_BAD_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad")
+gtest_discover_tests(octrace_fuzz_replay PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+
 # GPU tests: they render on whatever EGL gives (llvmpipe on the CI machines).
 if(NOT OCTRACE_SANITIZE)
   add_executable(octrace_gpu_tests
@@ -43,6 +52,7 @@ if(NOT OCTRACE_SANITIZE)
     render_test.cpp
     raycast_test.cpp
     render_job_test.cpp
+    scale_test.cpp
   )
   target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main)
   gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
@@ -62,4 +72,54 @@ if(NOT OCTRACE_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
   set_tests_properties(cli.end_to_end PROPERTIES LABELS gpu TIMEOUT 600)
+
+  # Bad input of every kind (tests/data/bad and more): one-line errors or renders with
+  # warnings, never a crash, a hang or a silently black image.
+  add_test(NAME cli.reliability
+           COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh)
+  set_tests_properties(cli.reliability PROPERTIES LABELS gpu TIMEOUT 900)
+endif()
+
+# The interactive viewer (src/viewer): its logic on the CPU, its display pass on the GPU,
+# and the whole viewer driven by real input events on a virtual X server.
+if(OCTRACE_BUILD_VIEWER)
+  add_executable(octrace_viewer_tests
+    viewer_camera_test.cpp
+    viewer_state_test.cpp
+    viewer_picking_test.cpp
+    viewer_edit_test.cpp
+    viewer_budget_test.cpp
+    viewer_tonemap_test.cpp
+  )
+  target_link_libraries(octrace_viewer_tests PRIVATE octrace_viewer octrace_test_support GTest::gtest_main)
+  gtest_discover_tests(octrace_viewer_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+  if(NOT OCTRACE_SANITIZE)
+    add_executable(octrace_viewer_gpu_tests gpu_fixture.cpp viewer_display_test.cpp)
+    target_link_libraries(octrace_viewer_gpu_tests PRIVATE octrace_viewer octrace_test_support GTest::gtest_main)
+    gtest_discover_tests(octrace_viewer_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+    find_program(XVFB_RUN xvfb-run)
+    find_program(XDOTOOL xdotool)
+    find_program(IMAGEMAGICK_IMPORT import)
+    if(XVFB_RUN AND XDOTOOL AND IMAGEMAGICK_IMPORT)
+      add_test(NAME viewer.end_to_end
+               COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace>
+                       ${XVFB_RUN} -a -s "-screen 0 1024x768x24" bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_e2e_test.sh)
+      set_tests_properties(viewer.end_to_end PROPERTIES LABELS gpu TIMEOUT 300)
+    else()
+      message(WARNING "xvfb-run, xdotool or imagemagick missing (scripts/install-deps.sh): viewer end-to-end test disabled")
+    endif()
+  endif()
+endif()
+
+# octrace bench (src/bench): its arithmetic and reports on the CPU; `bench --quick` and the
+# quick octree sweep end to end on the GPU, checked for structure, not speed.
+add_executable(octrace_bench_tests bench_unit_test.cpp)
+target_link_libraries(octrace_bench_tests PRIVATE octrace_bench octrace_test_support GTest::gtest_main)
+gtest_discover_tests(octrace_bench_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+if(NOT OCTRACE_SANITIZE)
+  add_test(NAME bench.quick
+           COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_test.sh)
+  set_tests_properties(bench.quick PROPERTIES LABELS gpu TIMEOUT 900)
 endif()

@@ -31,9 +31,11 @@ struct AccelStats {
   std::uint32_t skipped_degenerate = 0;
 };
 
+// Defaults chosen by the sweep in BENCHMARKS.md (octrace bench --sweep-octree): leaf 16
+// and depth 12 trace as fast as smaller leaves or deeper trees, and build 3-4x faster.
 struct OctreeParams {
-  int leaf_size = 8;   // split a node holding more primitives than this...
-  int max_depth = 16;  // ...while it is shallower than this
+  int leaf_size = 16;  // split a node holding more primitives than this...
+  int max_depth = 12;  // ...while it is shallower than this
   int threads = 0;     // 0: all cores
 };
 

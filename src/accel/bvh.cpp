@@ -5,11 +5,11 @@
 // all cores and appended in order. Children of a node are stored as a pair. Primitive
 // boxes are widened by accel_margin so that box tests never lose a hit at a vertex.
 #include <algorithm>
-#include <atomic>
+#include <array>
 #include <chrono>
-#include <thread>
 
 #include "accel/accel.h"
+#include "accel/build_tasks.h"
 
 namespace ot {
 namespace {
@@ -24,10 +24,7 @@ struct Prim {
   std::uint32_t id;
 };
 
-struct Subtree {
-  std::vector<gpu::BvhNode> nodes{gpu::BvhNode{}};
-  std::vector<std::uint32_t> indices;
-};
+using Subtree = ot::Subtree<gpu::BvhNode>;
 
 struct Task {
   std::size_t slot;
@@ -62,7 +59,9 @@ public:
     build_node(top, 0, 0, prims_.size(), 0, &tasks);
     std::vector<Subtree> subtrees(tasks.size());
     run_tasks(tasks, subtrees);
-    for (std::size_t i = 0; i < tasks.size(); ++i) append(top, tasks[i].slot, subtrees[i]);
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      append_subtree(top, tasks[i].slot, subtrees[i], [](const gpu::BvhNode& n) { return n.count == OT_BVH_INTERIOR; });
+    }
     accel.bvh_nodes = std::move(top.nodes);
     accel.prim_indices = std::move(top.indices);
     accel.bounds =
@@ -71,37 +70,59 @@ public:
   }
 
 private:
+  // One pass over the node's primitives bins their centroids along all three axes at
+  // once; then a sweep per axis prices each of the bins - 1 planes by SAH.
+  // One pass over the node's primitives bins their centroids along all three axes at
+  // once; then a sweep per axis prices each of the bins - 1 planes by SAH. Small nodes
+  // use fewer bins (no more than they have primitives).
   Split find_split(std::size_t begin, std::size_t end, const Aabb& centroids) const {
-    const int bins = std::clamp(params_.bins, 2, 64);
+    constexpr int kMaxBins = 64;
+    const std::size_t count_all = end - begin;
+    const int bins = static_cast<int>(
+        std::clamp<std::size_t>(std::min<std::size_t>(count_all, static_cast<std::size_t>(params_.bins)), 2, kMaxBins));
+    struct Bin {  // no default member initialisers: only `bins` of them are set up
+      vec3 lo, hi;
+      std::uint32_t count;
+    };
+    std::array<std::array<Bin, kMaxBins>, 3> bin;
+    for (auto& axis_bins : bin) {
+      for (int b = 0; b < bins; ++b) axis_bins[b] = {vec3(kInf), vec3(-kInf), 0u};
+    }
+    vec3 scale(0.0f);
+    for (int axis = 0; axis < 3; ++axis) {
+      float extent = centroids.max[axis] - centroids.min[axis];
+      scale[axis] = extent > 0.0f ? static_cast<float>(bins) / extent : 0.0f;
+    }
+    for (std::size_t i = begin; i < end; ++i) {
+      const Prim& p = prims_[i];
+      for (int axis = 0; axis < 3; ++axis) {
+        int b = std::min(bins - 1, static_cast<int>((p.centroid[axis] - centroids.min[axis]) * scale[axis]));
+        Bin& target = bin[axis][b];
+        target.lo = glm::min(target.lo, p.box.min);
+        target.hi = glm::max(target.hi, p.box.max);
+        ++target.count;
+      }
+    }
     Split best;
     for (int axis = 0; axis < 3; ++axis) {
-      float lo = centroids.min[axis], hi = centroids.max[axis];
-      if (!(hi > lo)) continue;
-      std::vector<Aabb> bin_box(bins);
-      std::vector<std::size_t> bin_count(bins, 0);
-      float scale = static_cast<float>(bins) / (hi - lo);
-      for (std::size_t i = begin; i < end; ++i) {
-        int b = std::min(bins - 1, static_cast<int>((prims_[i].centroid[axis] - lo) * scale));
-        bin_box[b].grow(prims_[i].box);
-        ++bin_count[b];
-      }
-      // Sweep from the right to get the cost of the right side of each plane.
-      std::vector<float> right_cost(bins, 0.0f);
+      if (scale[axis] == 0.0f) continue;
+      // Sweep from the right for the cost of the right side of each plane.
+      std::array<float, kMaxBins> right_cost;
       Aabb acc;
-      std::size_t count = 0;
+      std::uint32_t count = 0;
       for (int b = bins - 1; b > 0; --b) {
-        acc.grow(bin_box[b]);
-        count += bin_count[b];
+        acc.grow(Aabb{bin[axis][b].lo, bin[axis][b].hi});
+        count += bin[axis][b].count;
         right_cost[b] = count ? acc.surface_area() * static_cast<float>(count) : 0.0f;
       }
       acc = Aabb{};
       count = 0;
       for (int b = 0; b < bins - 1; ++b) {
-        acc.grow(bin_box[b]);
-        count += bin_count[b];
+        acc.grow(Aabb{bin[axis][b].lo, bin[axis][b].hi});
+        count += bin[axis][b].count;
         float cost = (count ? acc.surface_area() * static_cast<float>(count) : 0.0f) + right_cost[b + 1];
-        if (count > 0 && count < end - begin && cost < best.cost) {
-          best = {axis, lo + static_cast<float>(b + 1) / scale, cost};
+        if (count > 0 && count < count_all && cost < best.cost) {
+          best = {axis, centroids.min[axis] + static_cast<float>(b + 1) / scale[axis], cost};
         }
       }
     }
@@ -161,30 +182,9 @@ private:
   }
 
   void run_tasks(const std::vector<Task>& tasks, std::vector<Subtree>& out) {
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t i = next++; i < tasks.size(); i = next++) {
-        build_node(out[i], 0, tasks[i].begin, tasks[i].end, kTaskDepth, nullptr);
-      }
-    };
-    unsigned n = params_.threads > 0 ? static_cast<unsigned>(params_.threads)
-                                     : std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> threads;
-    for (unsigned i = 1; i < n; ++i) threads.emplace_back(worker);
-    worker();
-    for (auto& t : threads) t.join();
-  }
-
-  static void append(Subtree& top, std::size_t slot, const Subtree& sub) {
-    const auto node_base = static_cast<std::uint32_t>(top.nodes.size()) - 1u;
-    const auto index_base = static_cast<std::uint32_t>(top.indices.size());
-    auto remap = [&](gpu::BvhNode n) {
-      n.first += n.count == OT_BVH_INTERIOR ? node_base : index_base;
-      return n;
-    };
-    top.nodes[slot] = remap(sub.nodes[0]);
-    for (std::size_t i = 1; i < sub.nodes.size(); ++i) top.nodes.push_back(remap(sub.nodes[i]));
-    top.indices.insert(top.indices.end(), sub.indices.begin(), sub.indices.end());
+    parallel_for(tasks.size(), params_.threads, [&](std::size_t i, unsigned) {
+      build_node(out[i], 0, tasks[i].begin, tasks[i].end, kTaskDepth, nullptr);
+    });
   }
 
   const GpuScene& scene_;

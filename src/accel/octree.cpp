@@ -5,11 +5,12 @@
 // lose a primitive. Interior nodes keep no primitive lists. The top two levels are built
 // first; their 64 subtrees are built on all cores and appended in order.
 #include <array>
-#include <atomic>
 #include <chrono>
-#include <thread>
+#include <memory>
+#include <optional>
 
 #include "accel/accel.h"
+#include "accel/build_tasks.h"
 #include "accel/overlap.h"
 
 namespace ot {
@@ -18,10 +19,7 @@ namespace {
 constexpr int kTaskDepth = 2;
 constexpr std::size_t kMaxNodes = std::size_t(1) << 27;
 
-struct Subtree {
-  std::vector<gpu::OctreeNode> nodes{gpu::OctreeNode{0u, 0u}};
-  std::vector<std::uint32_t> indices;
-};
+using Subtree = ot::Subtree<gpu::OctreeNode>;
 
 struct Task {
   std::size_t slot;
@@ -47,10 +45,14 @@ public:
     std::vector<std::uint32_t> prims = collect_prims(accel);
     Subtree top;
     std::vector<Task> tasks;
-    build_node(top, 0, accel.bounds, prims, 0, &tasks);
+    auto scratch = std::make_unique<Scratch>();
+    build_node(top, 0, accel.bounds, prims, 0, &tasks, *scratch);
     std::vector<Subtree> subtrees(tasks.size());
     run_tasks(tasks, subtrees);
-    for (std::size_t i = 0; i < tasks.size(); ++i) append(top, tasks[i].slot, subtrees[i]);
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      append_subtree(top, tasks[i].slot, subtrees[i],
+                     [](const gpu::OctreeNode& n) { return n.count >= OT_OCTREE_INTERIOR; });
+    }
     accel.octree_nodes = std::move(top.nodes);
     accel.prim_indices = std::move(top.indices);
     return accel;
@@ -75,20 +77,13 @@ private:
     return prims;
   }
 
-  bool overlaps(std::uint32_t prim, const Aabb& cell) const {
-    if (prim >= scene_.triangles.size()) {
-      const gpu::Sphere& s = scene_.spheres[prim - scene_.triangles.size()];
-      return sphere_overlaps_box(s.center, s.radius, cell);
-    }
-    const gpu::Triangle& t = scene_.triangles[prim];
-    return triangle_overlaps_box(t.v0, t.v0 + t.e1, t.v0 + t.e2, cell);
-  }
-
   // Distributes a node's primitives over its children. A primitive whose box reaches only
-  // one child's half on every axis belongs to that child alone; others are tested exactly.
+  // one child's half on every axis belongs to that child alone; the others are tested
+  // exactly against the children their box reaches (boxes widened by the margin).
   void split(const Aabb& box, const std::vector<std::uint32_t>& prims,
              std::array<std::vector<std::uint32_t>, 8>& out) const {
     const vec3 mid = box.center();
+    const vec3 half = 0.25f * box.extent() + vec3(margin_);  // children's half extents, widened
     for (std::uint32_t prim : prims) {
       const Aabb& b = boxes_[prim];
       glm::uvec3 lo, hi;
@@ -100,15 +95,43 @@ private:
         out[lo.x * 4u + lo.y * 2u + lo.z].push_back(prim);
         continue;
       }
-      for (unsigned x = lo.x; x <= hi.x; ++x) {
-        for (unsigned y = lo.y; y <= hi.y; ++y) {
-          for (unsigned z = lo.z; z <= hi.z; ++z) {
-            unsigned c = x * 4u + y * 2u + z;
-            Aabb cell = child_box(box, c);
-            cell.min -= vec3(margin_);
-            cell.max += vec3(margin_);
-            if (overlaps(prim, cell)) out[c].push_back(prim);
+      if (prim < scene_.triangles.size()) {
+        const gpu::Triangle& t = scene_.triangles[prim];
+        const vec3 v[3] = {t.v0, t.v0 + t.e1, t.v0 + t.e2};
+        // A vertex inside a child proves the overlap; the separating-axis test (built once,
+        // and only if needed) decides the rest.
+        std::optional<TriangleSat> sat;
+        float radii[13];
+        for_children(box, lo, hi, [&](unsigned c, const Aabb& cell) {
+          const Aabb wide{cell.min - vec3(margin_), cell.max + vec3(margin_)};
+          bool hit = wide.contains(v[0]) || wide.contains(v[1]) || wide.contains(v[2]);
+          if (!hit) {
+            if (!sat) {
+              sat.emplace(v[0], v[1], v[2]);
+              sat->radii(half, radii);
+            }
+            hit = sat->overlaps(cell.center(), radii);
           }
+          if (hit) out[c].push_back(prim);
+        });
+      } else {
+        const gpu::Sphere& sp = scene_.spheres[prim - scene_.triangles.size()];
+        for_children(box, lo, hi, [&](unsigned c, const Aabb& cell) {
+          if (sphere_overlaps_box(sp.center, sp.radius, {cell.min - vec3(margin_), cell.max + vec3(margin_)})) {
+            out[c].push_back(prim);
+          }
+        });
+      }
+    }
+  }
+
+  template <class F>
+  static void for_children(const Aabb& box, glm::uvec3 lo, glm::uvec3 hi, F&& f) {
+    for (unsigned x = lo.x; x <= hi.x; ++x) {
+      for (unsigned y = lo.y; y <= hi.y; ++y) {
+        for (unsigned z = lo.z; z <= hi.z; ++z) {
+          unsigned c = x * 4u + y * 2u + z;
+          f(c, child_box(box, c));
         }
       }
     }
@@ -119,8 +142,15 @@ private:
     st.indices.insert(st.indices.end(), prims.begin(), prims.end());
   }
 
+  // Children's primitive lists, one set per depth, reused from node to node (depth first:
+  // a node's lists stay intact while its children use the next depth's). Sized once, so
+  // that references into it stay valid.
+  struct Scratch {
+    std::array<std::array<std::vector<std::uint32_t>, 8>, kOctreeMaxDepth + 1> levels;
+  };
+
   void build_node(Subtree& st, std::size_t slot, const Aabb& box, std::vector<std::uint32_t>& prims, int depth,
-                  std::vector<Task>* tasks) {
+                  std::vector<Task>* tasks, Scratch& scratch) {
     if (prims.size() <= static_cast<std::size_t>(params_.leaf_size) || depth >= params_.max_depth ||
         node_count_.load(std::memory_order_relaxed) > kMaxNodes) {
       make_leaf(st, slot, prims);
@@ -130,7 +160,8 @@ private:
       tasks->push_back({slot, box, std::move(prims)});
       return;
     }
-    std::array<std::vector<std::uint32_t>, 8> children;
+    std::array<std::vector<std::uint32_t>, 8>& children = scratch.levels[static_cast<std::size_t>(depth)];
+    for (auto& c : children) c.clear();
     split(box, prims, children);
     std::size_t total = 0;
     for (const auto& c : children) total += c.size();
@@ -139,42 +170,23 @@ private:
       make_leaf(st, slot, prims);
       return;
     }
-    std::vector<std::uint32_t>().swap(prims);
     const auto base = static_cast<std::uint32_t>(st.nodes.size());
     st.nodes.resize(base + 8);
     node_count_.fetch_add(8, std::memory_order_relaxed);
     std::uint32_t mask = 0;
     for (unsigned c = 0; c < 8; ++c) mask |= children[c].empty() ? 0u : 1u << c;
     st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask};
-    for (unsigned c = 0; c < 8; ++c) build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks);
+    for (unsigned c = 0; c < 8; ++c) {
+      build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks, scratch);
+    }
   }
 
   void run_tasks(std::vector<Task>& tasks, std::vector<Subtree>& out) {
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t i = next++; i < tasks.size(); i = next++) {
-        build_node(out[i], 0, tasks[i].box, tasks[i].prims, kTaskDepth, nullptr);
-      }
-    };
-    unsigned n = params_.threads > 0 ? static_cast<unsigned>(params_.threads)
-                                     : std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> threads;
-    for (unsigned i = 1; i < n; ++i) threads.emplace_back(worker);
-    worker();
-    for (auto& t : threads) t.join();
-  }
-
-  // Appends a subtree built with its root at local slot 0 so that its root lands in `slot`.
-  static void append(Subtree& top, std::size_t slot, const Subtree& sub) {
-    const auto node_base = static_cast<std::uint32_t>(top.nodes.size()) - 1u;
-    const auto index_base = static_cast<std::uint32_t>(top.indices.size());
-    auto remap = [&](gpu::OctreeNode n) {
-      n.first += n.count >= OT_OCTREE_INTERIOR ? node_base : index_base;
-      return n;
-    };
-    top.nodes[slot] = remap(sub.nodes[0]);
-    for (std::size_t i = 1; i < sub.nodes.size(); ++i) top.nodes.push_back(remap(sub.nodes[i]));
-    top.indices.insert(top.indices.end(), sub.indices.begin(), sub.indices.end());
+    std::vector<std::unique_ptr<Scratch>> scratch(worker_count(tasks.size(), params_.threads));
+    for (auto& s : scratch) s = std::make_unique<Scratch>();
+    parallel_for(tasks.size(), params_.threads, [&](std::size_t i, unsigned worker) {
+      build_node(out[i], 0, tasks[i].box, tasks[i].prims, kTaskDepth, nullptr, *scratch[worker]);
+    });
   }
 
   const GpuScene& scene_;

@@ -1,41 +1,48 @@
 #include "accel/overlap.h"
 
 namespace ot {
-namespace {
 
-// Do the projections of the triangle (a, b, c relative to the box centre) and of the box
-// (half extents h) onto `axis` overlap?
-bool overlap_on_axis(vec3 axis, vec3 a, vec3 b, vec3 c, vec3 h) {
-  float pa = glm::dot(axis, a), pb = glm::dot(axis, b), pc = glm::dot(axis, c);
-  float r = h.x * std::abs(axis.x) + h.y * std::abs(axis.y) + h.z * std::abs(axis.z);
-  float lo = std::min(pa, std::min(pb, pc));
-  float hi = std::max(pa, std::max(pb, pc));
-  return !(lo > r || hi < -r);
-}
-
-}  // namespace
-
-bool triangle_overlaps_box(vec3 v0, vec3 v1, vec3 v2, const Aabb& box) {
-  const vec3 c = box.center();
-  const vec3 h = 0.5f * box.extent();
-  const vec3 a = v0 - c, b = v1 - c, d = v2 - c;
-  // The box's face normals: the triangle's bounds against the box.
+TriangleSat::TriangleSat(vec3 v0, vec3 v1, vec3 v2) {
+  const vec3 e[3] = {v1 - v0, v2 - v1, v0 - v2};
+  int n = 0;
   for (int k = 0; k < 3; ++k) {
-    if (std::min(a[k], std::min(b[k], d[k])) > h[k] || std::max(a[k], std::max(b[k], d[k])) < -h[k]) return false;
+    axis_[n] = vec3(0.0f);
+    axis_[n++][k] = 1.0f;
   }
-  const vec3 e[3] = {b - a, d - b, a - d};
-  // The triangle's normal.
-  if (!overlap_on_axis(glm::cross(e[0], e[1]), a, b, d, h)) return false;
-  // The nine cross products of box axes and triangle edges.
+  axis_[n++] = glm::cross(e[0], e[1]);
   for (const vec3& edge : e) {
     for (int k = 0; k < 3; ++k) {
-      vec3 axis(0.0f);
-      axis[k] = 1.0f;
-      if (!overlap_on_axis(glm::cross(axis, edge), a, b, d, h)) return false;
+      vec3 unit(0.0f);
+      unit[k] = 1.0f;
+      axis_[n++] = glm::cross(unit, edge);
     }
+  }
+  for (int i = 0; i < 13; ++i) {
+    float a = glm::dot(axis_[i], v0), b = glm::dot(axis_[i], v1), c = glm::dot(axis_[i], v2);
+    lo_[i] = std::min(a, std::min(b, c));
+    hi_[i] = std::max(a, std::max(b, c));
+  }
+}
+
+void TriangleSat::radii(vec3 half, float out[13]) const {
+  for (int i = 0; i < 13; ++i) out[i] = glm::dot(half, glm::abs(axis_[i]));
+}
+
+bool TriangleSat::overlaps(vec3 center, const float radii[13]) const {
+  for (int i = 0; i < 13; ++i) {
+    float c = glm::dot(axis_[i], center);
+    if (lo_[i] - c > radii[i] || hi_[i] - c < -radii[i]) return false;
   }
   return true;
 }
+
+bool TriangleSat::overlaps(const Aabb& box) const {
+  float r[13];
+  radii(0.5f * box.extent(), r);
+  return overlaps(box.center(), r);
+}
+
+bool triangle_overlaps_box(vec3 v0, vec3 v1, vec3 v2, const Aabb& box) { return TriangleSat(v0, v1, v2).overlaps(box); }
 
 bool sphere_overlaps_box(vec3 center, float radius, const Aabb& box) {
   vec3 q = glm::clamp(center, box.min, box.max);

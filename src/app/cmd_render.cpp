@@ -1,32 +1,17 @@
 // octrace render SCENE.json: headless rendering (see render/render_job.h).
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <atomic>
-#include <csignal>
 
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/progress.h"
+#include "app/stop_signal.h"
+#include "core/error.h"
 #include "render/render_job.h"
 
 namespace ot::app {
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int) {
-  if (g_stop.exchange(true)) _exit(130);  // a second Ctrl-C does not wait
-}
-
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 struct RenderFlags {
   RenderJob job;
@@ -63,6 +48,7 @@ std::function<int()> add_render_command(CLI::App& c) {
   add_accel_flags(c, f->accel_flags);
   return [f] {
     RenderJob job = f->job;
+    if (!std::isfinite(job.exposure)) throw Error("--exposure", "must be a finite number");  // CLI::Range passes NaN
     job.accel = parse_accel(f->accel);
     job.tonemap = parse_tonemap(f->tonemap);
     job.accel_params = f->accel_flags.params();
@@ -71,10 +57,10 @@ std::function<int()> add_render_command(CLI::App& c) {
     if (f->height > 0) job.height = f->height;
     if (f->max_depth >= 0) job.max_depth = f->max_depth;
     if (f->seed >= 0) job.seed = static_cast<std::uint32_t>(f->seed);
-    install_stop_handlers();
+    const std::atomic<bool>& stop = install_stop_handlers();
     Progress progress("render", !f->quiet);
     RenderReport report = run_render_job(
-        job, g_stop, [&](int done, int total, double s, std::uint64_t hits) { progress.update(done, total, s, hits); });
+        job, stop, [&](int done, int total, double s, std::uint64_t hits) { progress.update(done, total, s, hits); });
     progress.finish();
     if (!f->quiet) {
       std::fprintf(stderr, "%s: %d spp in %s, %srays/s (%s, %s)%s\n", job.out.c_str(), report.spp,

@@ -35,6 +35,13 @@ std::function<int()> add_shaders_command(CLI::App& c) {
         std::printf("%s\n", out.c_str());
       }
     }
+    // The viewer's display pass: one variant per stage.
+    for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) {
+      std::filesystem::path out = std::filesystem::path(*dir) / stage;
+      std::ofstream(out) << gpu::expand_shader(stage, {}).text;
+      if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
+      std::printf("%s\n", out.c_str());
+    }
     return 0;
   };
 }

@@ -1,6 +1,7 @@
 // octrace stats SCENE.json: builds the accelerator on the CPU and reports its shape.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 
 #include "accel/accel.h"
@@ -29,8 +30,10 @@ std::function<int()> add_stats_command(CLI::App& c) {
   add_accel_flags(c, f->accel_flags);
   return [f] {
     AccelKind kind = parse_accel(f->accel);
+    const auto start = std::chrono::steady_clock::now();
     Scene scene = load_scene(f->scene);
     GpuScene gpu = build_gpu_scene(scene);
+    const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Accel accel = build_accel(kind, gpu, f->accel_flags.params());
     const AccelStats& s = accel.stats;
     nlohmann::ordered_json j;
@@ -44,8 +47,14 @@ std::function<int()> add_stats_command(CLI::App& c) {
     j["references"] = s.references;
     j["max_leaf"] = s.max_leaf;
     j["bytes"] = s.bytes;
+    j["geometry_bytes"] = gpu.bytes();
+    // What the GPU holds per triangle: geometry and the accelerator.
+    j["gpu_bytes_per_triangle"] =
+        gpu.triangles.empty() ? 0.0
+                              : static_cast<double>(gpu.bytes() + s.bytes) / static_cast<double>(gpu.triangles.size());
     j["build_seconds"] = s.build_seconds;
     j["skipped_degenerate"] = s.skipped_degenerate;
+    j["load_seconds"] = load_seconds;  // the scene file and its meshes, to world-space arrays
     if (f->json) {
       std::printf("%s\n", j.dump(2).c_str());
       return 0;

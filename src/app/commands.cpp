@@ -11,7 +11,12 @@ Commands::Commands(CLI::App& app) {
   add("stats", "Build the acceleration structure of a scene and report it", add_stats_command);
   add("raycast", "Trace a fixed set of rays without shading and report rays per second", add_raycast_command);
   add("merge", "Combine checkpoints rendered with different seeds into one image", add_merge_command);
+  add("bench", "Measure the thesis's Table 6.2, ray casting and the scaling series (or --sweep-octree)",
+      add_bench_command);
   add("shaders", "List the embedded shaders, or write the expanded program variants", add_shaders_command);
+#ifdef OCTRACE_HAS_VIEWER
+  add("view", "Open a window that refines the scene progressively, with camera controls and a panel", add_view_command);
+#endif
 }
 
 int Commands::run() {

@@ -25,5 +25,9 @@ std::function<int()> add_stats_command(CLI::App& command);
 std::function<int()> add_raycast_command(CLI::App& command);
 std::function<int()> add_merge_command(CLI::App& command);
 std::function<int()> add_shaders_command(CLI::App& command);
+std::function<int()> add_bench_command(CLI::App& command);
+#ifdef OCTRACE_HAS_VIEWER
+std::function<int()> add_view_command(CLI::App& command);
+#endif
 
 }  // namespace ot::app

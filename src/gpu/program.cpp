@@ -40,11 +40,9 @@ std::string info_log(GLuint object, bool is_program) {
   throw Error(fmt::format("{} (shader {} of {})", line, what, file));
 }
 
-}  // namespace
-
-Program::Program(std::string_view file, const Defines& defines) : name_(file) {
-  ExpandedShader source = expand_shader(file, defines);
-  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+// Compiles one stage; throws naming the file and line on error.
+GLuint compile_stage(GLenum stage, std::string_view file, const ExpandedShader& source) {
+  GLuint shader = glCreateShader(stage);
   const char* text = source.text.c_str();
   glShaderSource(shader, 1, &text, nullptr);
   glCompileShader(shader);
@@ -55,16 +53,54 @@ Program::Program(std::string_view file, const Defines& defines) : name_(file) {
     glDeleteShader(shader);
     fail(file, log, "compile error");
   }
+  return shader;
+}
+
+}  // namespace
+
+Program::Program(std::string_view file, const Defines& defines) : name_(file) {
+  ExpandedShader source = expand_shader(file, defines);
+  GLuint shader = compile_stage(GL_COMPUTE_SHADER, file, source);
   id_ = glCreateProgram();
   glAttachShader(id_, shader);
   glLinkProgram(id_);
   glDeleteShader(shader);
+  GLint ok = 0;
   glGetProgramiv(id_, GL_LINK_STATUS, &ok);
   if (!ok) {
     std::string log = map_shader_log(info_log(id_, true), source);
     glDeleteProgram(id_);
     id_ = 0;
     fail(file, log, "link error");
+  }
+}
+
+Program::Program(std::string_view vertex_file, std::string_view fragment_file, const Defines& defines)
+    : name_(std::string(vertex_file) + "+" + std::string(fragment_file)) {
+  ExpandedShader vertex = expand_shader(vertex_file, defines);
+  ExpandedShader fragment = expand_shader(fragment_file, defines);
+  GLuint vs = compile_stage(GL_VERTEX_SHADER, vertex_file, vertex);
+  GLuint fs = 0;
+  try {
+    fs = compile_stage(GL_FRAGMENT_SHADER, fragment_file, fragment);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  id_ = glCreateProgram();
+  glAttachShader(id_, vs);
+  glAttachShader(id_, fs);
+  glLinkProgram(id_);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(id_, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    // Link messages rarely carry a line; map them against the fragment stage's files.
+    std::string log = map_shader_log(info_log(id_, true), fragment);
+    glDeleteProgram(id_);
+    id_ = 0;
+    fail(fragment_file, log, "link error");
   }
 }
 

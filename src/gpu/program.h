@@ -1,4 +1,5 @@
-// A compute program built from an embedded shader file (see shader_source.h). Setting
+// A compute program built from an embedded shader file, or a vertex + fragment program
+// from two (the viewer's display pass); see shader_source.h. Setting
 // OCTRACE_SHADER_DIR reads the shader files from that folder instead, so shaders can be
 // edited without rebuilding. Compile and link errors name the shader file and line.
 #pragma once
@@ -15,6 +16,7 @@ class Program {
 public:
   Program() = default;
   Program(std::string_view file, const Defines& defines);
+  Program(std::string_view vertex_file, std::string_view fragment_file, const Defines& defines);
   ~Program();
   Program(Program&& other) noexcept;
   Program& operator=(Program&& other) noexcept;

@@ -49,8 +49,7 @@ void write_exr(const std::filesystem::path& tmp, const Image& image) {
   file.writePixels(image.height);
 }
 
-void write_png(const std::filesystem::path& tmp, const Image& image, ToneMap curve, float ev) {
-  std::vector<std::uint8_t> rgb = to_srgb8(image, curve, ev);
+void write_png(const std::filesystem::path& tmp, const Image& image, const std::vector<std::uint8_t>& rgb) {
   if (!stbi_write_png(tmp.c_str(), image.width, image.height, 3, rgb.data(), image.width * 3)) {
     throw Error(tmp.string(), "PNG write failed");
   }
@@ -111,9 +110,22 @@ void write_image(const std::filesystem::path& file, const Image& image, ToneMap 
   if (!is_image_extension(file)) {
     throw Error(file.string(), "unknown image format \"" + e + "\" (expected .png, .exr or .pfm)");
   }
+  if (!std::isfinite(exposure_ev)) throw Error(file.string(), "the exposure is not a finite number");
+  // A picture with nothing in it is written, but never silently: say so, and how much.
+  std::vector<std::uint8_t> rgb;
+  bool black = true;
+  if (e == ".png") {
+    rgb = to_srgb8(image, curve, exposure_ev);
+    black = std::all_of(rgb.begin(), rgb.end(), [](std::uint8_t v) { return v == 0; });
+  } else {
+    black = std::all_of(image.pixels.begin(), image.pixels.end(), [](vec3 c) { return c == vec3(0.0f); });
+  }
+  if (black && !image.pixels.empty()) {
+    warn(fmt::format("{}: the image is entirely black (all {} pixels are 0)", file.string(), image.pixels.size()));
+  }
   write_atomically(file, [&](const std::filesystem::path& tmp) {
     try {
-      if (e == ".png") write_png(tmp, image, curve, exposure_ev);
+      if (e == ".png") write_png(tmp, image, rgb);
       if (e == ".exr") write_exr(tmp, image);
       if (e == ".pfm") write_pfm(tmp, image);
     } catch (const Error&) {

@@ -70,6 +70,14 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   if (!in || std::memcmp(h.magic, kMagic, sizeof(kMagic)) != 0) throw Error(file.string(), "not an octrace checkpoint");
   if (h.width == 0 || h.height == 0 || h.width > 32768 || h.height > 32768)
     throw Error(file.string(), "checkpoint has an impossible image size");
+  // The size the header promises, checked before allocating it: a damaged header must not
+  // ask for gigabytes.
+  const std::uint64_t expected =
+      sizeof(Header) + std::uint64_t(h.width) * h.height * sizeof(vec4) + sizeof(std::uint64_t);
+  std::error_code ec;
+  const std::uint64_t actual = std::filesystem::file_size(file, ec);
+  if (!ec && actual < expected) throw Error(file.string(), "checkpoint is truncated");
+  if (!ec && actual > expected) throw Error(file.string(), "checkpoint has trailing bytes");
   Checkpoint c;
   c.width = h.width;
   c.height = h.height;

@@ -20,6 +20,8 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string read_text(const std::filesystem::path& file) {
+  if (std::error_code ec; std::filesystem::is_directory(file, ec))
+    throw Error(file.string(), "is a directory, not a scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string(), "cannot open scene file");
   std::ostringstream ss;
@@ -146,7 +148,8 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
     warn(fmt::format("dropped {} NaN or infinite samples", report.counters.bad_samples));
   }
   if (report.counters.rays_hit == 0 && !scene.objects.empty() && report.spp > 0) {
-    warn(fmt::format("{}: no ray hit anything; is the camera looking at the scene?", job.scene.string()));
+    warn(fmt::format("{}: no ray hit anything ({} rays traced); is the camera looking at the scene?",
+                     job.scene.string(), report.counters.rays));
   }
   return report;
 }

@@ -98,16 +98,21 @@ void Renderer::reset() {
   next_tile_ = 0;
 }
 
-void Renderer::prepare() {
-  // Drivers may compile lazily (llvmpipe at the first dispatch): run one work group on
-  // pixels outside the image, which writes nothing, so that timings exclude compilation.
+const gpu::Program& Renderer::bind_kernel() {
   const gpu::Program& program = buffers_.program("pathtrace.comp");
   program.use();
   buffers_.bind();
   accum_.bind(OT_BINDING_ACCUM);
   counters_.bind(OT_BINDING_COUNTERS);
   ids_.bind(OT_BINDING_IDS);
-  glUniform1ui(program.uniform("u_sample_index"), 0u);
+  glUniform1ui(program.uniform("u_sample_index"), static_cast<GLuint>(samples_));
+  return program;
+}
+
+void Renderer::prepare() {
+  // Drivers may compile lazily (llvmpipe at the first dispatch): run one work group on
+  // pixels outside the image, which writes nothing, so that timings exclude compilation.
+  const gpu::Program& program = bind_kernel();
   glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(width_), static_cast<GLuint>(height_));
   glDispatchCompute(1, 1, 1);
   glFinish();
@@ -124,29 +129,28 @@ void Renderer::render_pass() {
   }
 }
 
-bool Renderer::render_tiles(int max_tiles) {
-  const gpu::Program& program = buffers_.program("pathtrace.comp");
-  program.use();
-  buffers_.bind();
-  accum_.bind(OT_BINDING_ACCUM);
-  counters_.bind(OT_BINDING_COUNTERS);
-  ids_.bind(OT_BINDING_IDS);
-  glUniform1ui(program.uniform("u_sample_index"), static_cast<GLuint>(samples_));
+Renderer::TileRect Renderer::tile_rect(int i) const {
   const int t = options_.tile;
   const int tiles_x = (width_ + t - 1) / t;
+  const int x = (i % tiles_x) * t, y = (i / tiles_x) * t;
+  return {x, y, std::min(t, width_ - x), std::min(t, height_ - y)};
+}
+
+bool Renderer::render_tiles(int max_tiles) {
+  const gpu::Program& program = bind_kernel();
   const std::uint64_t rays_per_pixel = 2ull * static_cast<std::uint64_t>(max_depth_) + 2ull;
   for (int n = 0; n < max_tiles && next_tile_ < tiles_per_pass(); ++n, ++next_tile_) {
-    const int ox = (next_tile_ % tiles_x) * t, oy = (next_tile_ / tiles_x) * t;
-    const int w = std::min(t, width_ - ox), h = std::min(t, height_ - oy);
-    const std::uint64_t bound = rays_per_pixel * static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+    const TileRect r = tile_rect(next_tile_);
+    const std::uint64_t bound =
+        rays_per_pixel * static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height);
     if (pending_bound_ + bound > 0xFFFFFFFFull) {
       read_counters();
       program.use();
       counters_.bind(OT_BINDING_COUNTERS);
     }
     pending_bound_ += bound;
-    glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(ox), static_cast<GLuint>(oy));
-    glDispatchCompute(static_cast<GLuint>((w + 7) / 8), static_cast<GLuint>((h + 7) / 8), 1);
+    glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(r.x), static_cast<GLuint>(r.y));
+    glDispatchCompute(static_cast<GLuint>((r.width + 7) / 8), static_cast<GLuint>((r.height + 7) / 8), 1);
   }
   if (next_tile_ < tiles_per_pass()) return false;
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);

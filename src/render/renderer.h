@@ -55,6 +55,12 @@ public:
   // Renders up to max_tiles tiles of the current pass; true when that finished the pass.
   bool render_tiles(int max_tiles);
   int tiles_per_pass() const;
+  // Where tile i of a pass lies (tiles go row by row), and the next tile render_tiles draws.
+  struct TileRect {
+    int x, y, width, height;
+  };
+  TileRect tile_rect(int i) const;
+  int next_tile() const { return next_tile_; }
 
   int samples() const { return samples_; }
   int width() const { return width_; }
@@ -73,6 +79,7 @@ public:
 
 private:
   void update_params();
+  const gpu::Program& bind_kernel();  // the path tracer, its buffers and this pass's sample index
   void read_counters();
 
   const gpu::GlInfo& gl_;

@@ -77,6 +77,12 @@ bool GpuScene::valid_prim(std::uint32_t prim) const {
   return t.e1 != vec3(0.0f) || t.e2 != vec3(0.0f);
 }
 
+std::uint64_t GpuScene::bytes() const {
+  return triangles.size() * sizeof(gpu::Triangle) + normals.size() * sizeof(gpu::TriangleNormals) +
+         spheres.size() * sizeof(gpu::Sphere) + materials.size() * sizeof(gpu::Material) +
+         lights.size() * sizeof(gpu::Light);
+}
+
 Aabb GpuScene::prim_bounds(std::uint32_t prim) const {
   Aabb b;
   if (prim < triangles.size()) {

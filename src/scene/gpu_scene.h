@@ -19,6 +19,8 @@ struct GpuScene {
   std::uint32_t degenerate = 0;  // zero-area, NaN or infinite triangles, stored unhittable
 
   std::uint32_t prim_count() const { return static_cast<std::uint32_t>(triangles.size() + spheres.size()); }
+  // Bytes of the arrays above as uploaded (the accelerator's come on top).
+  std::uint64_t bytes() const;
   // Whether a primitive can be hit at all (degenerate triangles cannot).
   bool valid_prim(std::uint32_t prim) const;
   Aabb prim_bounds(std::uint32_t prim) const;

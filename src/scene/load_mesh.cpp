@@ -11,6 +11,8 @@
 #include <assimp/scene.h>
 #include <fmt/format.h>
 #include <zlib.h>
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/LogStream.hpp>
 
 #include <functional>
 
@@ -19,13 +21,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <string_view>
 
 #include "core/error.h"
 #include "scene/mesh.h"
@@ -33,7 +38,10 @@
 namespace ot {
 namespace {
 
-constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices;
+// ValidateDataStructure checks what the reader produced (face indices in range, pointers
+// set) before the other steps use it; Debian's assimp does not do that unless asked.
+constexpr unsigned kImportFlags =
+    aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices;
 constexpr std::size_t kMaxInflated = std::size_t(4) << 30;
 
 std::string lower(std::string s) {
@@ -49,7 +57,10 @@ std::string read_file(const std::filesystem::path& file) {
   return ss.str();
 }
 
-std::string gunzip(const std::string& packed, const std::string& name) {
+}  // namespace
+
+std::string inflate_gzip(const std::string& packed, const std::string& name) {
+  if (packed.size() > std::numeric_limits<uInt>::max()) throw Error(name, "gzip file is larger than 4 GiB");
   z_stream zs{};
   if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw Error(name, "zlib could not start");
   zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
@@ -79,6 +90,8 @@ std::string gunzip(const std::string& packed, const std::string& name) {
   return out;
 }
 
+namespace {
+
 vec3 color(const aiMaterial& m, const char* key, unsigned type, unsigned index, vec3 fallback) {
   aiColor4D c;
   if (m.Get(key, type, index, c) != AI_SUCCESS) return fallback;
@@ -99,14 +112,52 @@ MeshMaterial convert_material(const aiMaterial& m, unsigned index) {
   return out;
 }
 
+// Triangles with the same three corners in the same cyclic order as an earlier one (a
+// reversed copy is a back face, not a repeat); faces with coinciding corners are left to
+// the degenerate-triangle count.
+std::size_t count_repeated_faces(const Mesh& mesh) {
+  using Key = std::array<std::uint32_t, 9>;
+  std::vector<Key> keys;
+  keys.reserve(mesh.faces.size());
+  for (const glm::uvec3& f : mesh.faces) {
+    std::array<std::array<std::uint32_t, 3>, 3> corner;
+    for (int k = 0; k < 3; ++k) {
+      for (int c = 0; c < 3; ++c) std::memcpy(&corner[k][c], &mesh.positions[f[k]][c], sizeof(float));
+    }
+    if (corner[0] == corner[1] || corner[1] == corner[2] || corner[0] == corner[2]) continue;
+    int first = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (corner[k] < corner[first]) first = k;
+    }
+    Key key;
+    for (int k = 0; k < 3; ++k) {
+      for (int c = 0; c < 3; ++c) key[3 * k + c] = corner[(first + k) % 3][c];
+    }
+    keys.push_back(key);
+  }
+  std::sort(keys.begin(), keys.end());
+  std::size_t repeated = 0;
+  for (std::size_t i = 1; i < keys.size(); ++i) repeated += keys[i] == keys[i - 1] ? 1 : 0;
+  return repeated;
+}
+
 Mesh convert(const aiScene& scene, const std::string& name) {
   Mesh mesh;
-  for (unsigned i = 0; i < scene.mNumMaterials; ++i)
+  for (unsigned i = 0; i < scene.mNumMaterials; ++i) {
+    if (!scene.mMaterials || !scene.mMaterials[i]) throw Error(name, "the importer returned a broken material");
     mesh.materials.push_back(convert_material(*scene.mMaterials[i], i));
+  }
   if (mesh.materials.empty()) mesh.materials.push_back({"default", vec3(0.8f), vec3(0.0f)});
   bool all_normals = scene.mNumMeshes > 0;
   std::size_t vertex_total = 0;
   std::size_t face_total = 0;
+  if (scene.mNumMeshes > 0 && !scene.mMeshes) throw Error(name, "the importer returned a broken scene");
+  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
+    const aiMesh* m = scene.mMeshes[i];
+    // Debian's assimp does not validate its output unless asked to; never trust a pointer.
+    if (!m || (m->mNumVertices > 0 && !m->mVertices) || (m->mNumFaces > 0 && !m->mFaces))
+      throw Error(name, fmt::format("the importer returned a broken mesh {}", i));
+  }
   for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
     all_normals = all_normals && scene.mMeshes[i]->HasNormals();
     vertex_total += scene.mMeshes[i]->mNumVertices;
@@ -130,6 +181,7 @@ Mesh convert(const aiScene& scene, const std::string& name) {
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      if (!face.mIndices) throw Error(name, fmt::format("face {} of mesh {} has no indices", f, i));
       for (unsigned k = 0; k < 3; ++k) {
         if (face.mIndices[k] >= m.mNumVertices) {
           throw Error(name, fmt::format("face {} of mesh {} refers to vertex {} of {}", f, i, face.mIndices[k],
@@ -141,13 +193,108 @@ Mesh convert(const aiScene& scene, const std::string& name) {
     }
   }
   if (mesh.faces.empty()) throw Error(name, "holds no triangles");
+  if (std::size_t repeated = count_repeated_faces(mesh); repeated > 0) {
+    warn(fmt::format("{}: {} triangles repeat an earlier triangle (same corners, same winding); they are kept", name,
+                     repeated));
+  }
   return mesh;
+}
+
+// What assimp logs as warnings and errors while it imports one file. An import that
+// succeeds anyway (faces dropped, a missing MTL file, ...) gets a warning saying so.
+struct ImporterMessages {
+  std::size_t count = 0;
+  std::string first;
+};
+
+class MessageStream : public Assimp::LogStream {
+public:
+  explicit MessageStream(ImporterMessages* out) : out_(out) {}
+  void write(const char* message) override {
+    // assimp logs this as an error for valid OBJ files whose faces come before any "o" or
+    // "g" line; it loses nothing.
+    if (std::strstr(message, "No object detected to attach a new mesh instance")) return;
+    if (out_->count++ > 0) return;
+    std::string m = message;
+    // "Warn,  T0: text" / "Error, T0: text"
+    if (auto colon = m.find(": "); colon != std::string::npos && colon < 16) m.erase(0, colon + 2);
+    std::replace(m.begin(), m.end(), '\n', ' ');
+    std::replace(m.begin(), m.end(), '\r', ' ');
+    while (!m.empty() && m.back() == ' ') m.pop_back();
+    if (m.size() > 200) m = m.substr(0, 197) + "...";
+    out_->first = m;
+  }
+
+private:
+  ImporterMessages* out_;
+};
+
+// Installs the collecting logger for one import. assimp's logger is global, which is fine
+// where imports run: in load_mesh's child process, or in a single-threaded caller.
+class ScopedImporterLog {
+public:
+  ScopedImporterLog() {
+    if (!Assimp::DefaultLogger::isNullLogger()) return;  // the caller's own logger: leave it
+    Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0);
+    Assimp::DefaultLogger::get()->attachStream(new MessageStream(&messages),
+                                               Assimp::Logger::Warn | Assimp::Logger::Err);
+    owned_ = true;
+  }
+  ~ScopedImporterLog() {
+    if (owned_) Assimp::DefaultLogger::kill();
+  }
+  ScopedImporterLog(const ScopedImporterLog&) = delete;
+  ScopedImporterLog& operator=(const ScopedImporterLog&) = delete;
+  ImporterMessages messages;
+
+private:
+  bool owned_ = false;
+};
+
+Mesh convert_and_report(const aiScene& scene, const std::string& name, const ImporterMessages& messages) {
+  Mesh mesh = convert(scene, name);
+  if (messages.count > 0) {
+    warn(fmt::format("{}: loaded, but the importer reported {} problem{}; the first: {}", name, messages.count,
+                     messages.count == 1 ? "" : "s", messages.first));
+  }
+  return mesh;
+}
+
+// Debian's assimp (5.2) loops forever on a PLY file whose header never ends, as in a file
+// cut off within its header. So a PLY file must show its end_header line (alone on its
+// line, as assimp reads it) within its first MiB before assimp gets it.
+constexpr std::size_t kPlyHeaderLimit = std::size_t(1) << 20;
+
+void check_ply_header(std::string_view head, const std::string& name) {
+  head = head.substr(0, kPlyHeaderLimit);
+  std::size_t pos = 0;
+  while (pos < head.size()) {
+    std::size_t end = head.find('\n', pos);
+    std::string_view line = head.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
+    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
+    if (line == "end_header") return;
+    if (end == std::string_view::npos) break;
+    pos = end + 1;
+  }
+  throw Error(name, "the PLY header has no end_header line within its first MiB (the file is truncated or not PLY)");
+}
+
+std::string read_head(const std::filesystem::path& file, std::size_t limit) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file.string(), "cannot open mesh file");
+  std::string head(limit, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(limit));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head;
 }
 
 std::string importer_error(const Assimp::Importer& importer) {
   std::string e = importer.GetErrorString();
   while (!e.empty() && (e.back() == '\n' || e.back() == '\r' || e.back() == ' ')) e.pop_back();
   std::replace(e.begin(), e.end(), '\n', ' ');
+  // What the validation step says of a file that holds nothing at all.
+  if (e.find("mNumMeshes is 0") != std::string::npos) return "holds no triangles (the importer found no mesh in it)";
   return e.empty() ? "unreadable or unsupported file" : e;
 }
 
@@ -201,6 +348,7 @@ public:
 private:
   void take(void* out, std::size_t n) {
     if (n > bytes_.size() - pos_) fail();
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
     std::memcpy(out, bytes_.data() + pos_, n);
     pos_ += n;
   }
@@ -273,12 +421,20 @@ Mesh load_isolated(const std::string& name, double limit_seconds, const std::fun
   if (pid == 0) {
     ::close(fds[0]);
     std::string answer;
+    std::string message;
     try {
       answer = serialize(load());
+    } catch (const Error& e) {
+      message = e.what();
+    } catch (const std::bad_alloc&) {
+      message = name + ": out of memory while importing the mesh";
     } catch (const std::exception& e) {
+      message = name + ": " + e.what();
+    }
+    if (!message.empty()) {
       Writer w;
       w.put('E');
-      w.put_string(e.what());
+      w.put_string(message);
       answer = w.bytes();
     }
     write_all(fds[1], answer);
@@ -316,6 +472,10 @@ Mesh load_isolated(const std::string& name, double limit_seconds, const std::fun
                 fmt::format("the mesh importer (assimp) crashed on this file ({}); the file is probably malformed",
                             strsignal(WTERMSIG(status))));
   }
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+    throw Error(name,
+                fmt::format("the mesh importer process failed on this file (exit status {})", WEXITSTATUS(status)));
+  }
   return deserialize(bytes, name);
 }
 
@@ -329,16 +489,19 @@ double time_limit(const std::filesystem::path& file) {
 
 Mesh load_mesh_from_memory(const std::string& bytes, const std::string& format_hint, const std::string& name) {
   if (bytes.empty()) throw Error(name, "file is empty");
+  if (lower(format_hint) == "ply") check_ply_header(bytes, name);
+  ScopedImporterLog log;
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, format_hint.c_str());
   if (!scene) throw Error(name, importer_error(importer));
-  return convert(*scene, name);
+  return convert_and_report(*scene, name, log.messages);
 }
 
-Mesh load_mesh(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  return load_isolated(name, time_limit(file), [&] { return load_mesh_in_process(file); });
+Mesh load_mesh(const std::filesystem::path& file) { return load_mesh(file, time_limit(file)); }
+
+Mesh load_mesh(const std::filesystem::path& file, double time_limit_seconds) {
+  return load_isolated(file.string(), time_limit_seconds, [&] { return load_mesh_in_process(file); });
 }
 
 Mesh load_mesh_in_process(const std::filesystem::path& file) {
@@ -350,13 +513,15 @@ Mesh load_mesh_in_process(const std::filesystem::path& file) {
   if (lower(file.extension().string()) == ".gz") {
     std::string inner = lower(file.stem().extension().string());
     if (inner.empty()) throw Error(name, "gzipped file without an inner extension (such as .ply.gz)");
-    return load_mesh_from_memory(gunzip(read_file(file), name), inner.substr(1), name);
+    return load_mesh_from_memory(inflate_gzip(read_file(file), name), inner.substr(1), name);
   }
+  if (lower(file.extension().string()) == ".ply") check_ply_header(read_head(file, kPlyHeaderLimit), name);
+  ScopedImporterLog log;
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(name, kImportFlags);
   if (!scene) throw Error(name, importer_error(importer));
-  return convert(*scene, name);
+  return convert_and_report(*scene, name, log.messages);
 }
 
 }  // namespace ot

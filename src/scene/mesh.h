@@ -29,9 +29,16 @@ struct Mesh {
 // The import runs in a child process, so that a crash or hang of the importer on a
 // malformed file is an error too.
 Mesh load_mesh(const std::filesystem::path& file);
+// The same with the child's time limit given (load_mesh allows 60 s + 4 s per MB).
+Mesh load_mesh(const std::filesystem::path& file, double time_limit_seconds);
 // The same without the child process (for the fuzzers, which must see the importer's crashes).
 Mesh load_mesh_in_process(const std::filesystem::path& file);
+// Reorders the faces by the Z-order of their centroids (locality for the traversals).
+void sort_faces_spatially(Mesh& mesh);
 // From bytes in memory, in this process; `format_hint` is a file extension such as "ply".
 Mesh load_mesh_from_memory(const std::string& bytes, const std::string& format_hint, const std::string& name);
+// Inflates gzip data (one member; at most 4 GiB); throws ot::Error naming `name` if it is
+// not gzip, is damaged or is truncated.
+std::string inflate_gzip(const std::string& packed, const std::string& name);
 
 }  // namespace ot

@@ -111,6 +111,9 @@ private:
     return true;
   }
   bool open(json value) {
+    // A scene is a few levels deep; a file of nested brackets would otherwise cost memory
+    // quadratic in its depth (every level's path holds its parents').
+    if (stack_.size() >= kMaxDepth) return fail(fmt::format("nested more than {} levels deep", kMaxDepth));
     json* slot = nullptr;
     std::string path = put(std::move(value), &slot);
     stack_.push_back(slot);
@@ -128,6 +131,7 @@ private:
     return false;
   }
 
+  static constexpr std::size_t kMaxDepth = 64;
   const int* line_;
   std::vector<json*> stack_;
   std::vector<std::string> paths_;
@@ -224,6 +228,10 @@ void read_camera(const Reader& r, const json& j, Camera& cam) {
   if (const json* nc = r.find(j, "near_clip")) cam.near_clip = r.real(*nc, "camera.near_clip", 0.0, 1e30);
   vec3 view = cam.look_at - cam.position;
   if (glm::length(view) == 0.0f) r.fail("camera.look_at", "equals camera.position: the camera looks nowhere");
+  // The camera's axes are computed in float (make_frame_params): their squares must not overflow.
+  if (!std::isfinite(glm::dot(view, view)))
+    r.fail("camera.look_at", "is too far from camera.position (at most about 1e19 apart)");
+  if (!std::isfinite(glm::dot(cam.up, cam.up))) r.fail("camera.up", "is too long (at most about 1e19)");
   if (glm::length(glm::cross(glm::normalize(view), cam.up)) < 1e-6f) {
     r.fail("camera.up", "is zero or parallel to the view direction");
   }
@@ -325,7 +333,11 @@ Object read_object(const Reader& r, const json& j, const std::string& p, Scene& 
     if (const json* m = r.find(j, "material")) o.material = material_ref(r, *m, p + ".material", scene, named);
     if (const json* t = r.find(j, "transform")) o.transform = read_transform(r, *t, p + ".transform");
     auto& mesh = cache.meshes[o.file];
-    if (!mesh) mesh = std::make_shared<const Mesh>(load_mesh(o.file));
+    if (!mesh) {
+      Mesh loaded = load_mesh(o.file);
+      sort_faces_spatially(loaded);
+      mesh = std::make_shared<const Mesh>(std::move(loaded));
+    }
     o.mesh = mesh;
     o.name = o.file.filename().string();
     if (o.material == kNoMaterial) {

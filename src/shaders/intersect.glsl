@@ -5,10 +5,10 @@
 #define OT_INF uintBitsToFloat(0x7F800000u)
 
 // Traversals compare a node's distance with the closest hit so far. The hit's t comes from
-// the intersection test, whose rounding grows for grazing rays far away, so a node is
-// passed over (and a search ended) only when it lies beyond the hit by this factor: a
-// primitive that rounding puts nearer is then still found.
-#define OT_T_SLACK 1.00001f
+// the intersection test, whose rounding grows for grazing rays from far away (2.4e-5 of t
+// was seen 1.6e5 units out), so a node is passed over (and a search ended) only when it
+// lies beyond the hit by this factor: a primitive that rounding puts nearer is still found.
+#define OT_T_SLACK 1.0001f
 
 // Set when a loop of the kernels ended before its own exit condition. Mesa's llvmpipe gives
 // each invocation one budget of 65535 loop iterations, shared by every loop, and silently

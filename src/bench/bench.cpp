@@ -1,0 +1,516 @@
+#include "bench/bench.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "accel/ray_sets.h"
+#include "bench/report.h"
+#include "bench/runner.h"
+#include "bench/scenes.h"
+#include "core/error.h"
+#include "gpu/context.h"
+#include "scene/gpu_scene.h"
+#if OCTRACE_HAVE_EMBREE
+#include "bench/embree_ref.h"
+#endif
+
+namespace ot::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+constexpr std::uint32_t kRaySeed = 1;  // the seed `octrace raycast` uses by default
+
+double num(std::uint64_t v) { return static_cast<double>(v); }
+
+// Progress over all steps of a benchmark.
+class Steps {
+public:
+  Steps(int total, const BenchProgressFn& fn) : total_(total), fn_(fn) {}
+  void begin(std::string what) {
+    now_.what = std::move(what);
+    now_.fraction = 0.0;
+    now_.rays_per_second = 0.0;
+    now_.detail.clear();
+    report();
+  }
+  void update(double fraction, double rate, std::string detail) {
+    now_.fraction = std::clamp(fraction, 0.0, 1.0);
+    now_.rays_per_second = rate;
+    now_.detail = std::move(detail);
+    report();
+  }
+  void end() {
+    now_.fraction = 1.0;
+    report();
+    ++now_.step;
+  }
+
+private:
+  void report() {
+    now_.steps = total_;
+    if (fn_) fn_(now_);
+  }
+  int total_;
+  const BenchProgressFn& fn_;
+  BenchProgress now_;
+};
+
+SampleFn sample_progress(Steps& steps, const RenderBudget& budget) {
+  return [&steps, budget](const RenderSample& s) {
+    double f = passes_done(s) / std::max(1, s.spp_target);
+    if (budget.seconds > 0.0) f = std::max(f, s.seconds / budget.seconds);
+    steps.update(f, rays_per_second(s), fmt::format("{:.4g}/{} spp", passes_done(s), s.spp_target));
+  };
+}
+
+std::string accel_str(AccelKind k) { return std::string(accel_name(k)); }
+
+void fill_accel(RunRecord& r, const AccelStats& a) {
+  if (a.kind == AccelKind::None) return;
+  r.nodes = num(a.nodes);
+  r.leaves = num(a.leaves);
+  r.height_levels = a.height;
+  r.accel_bytes = num(a.bytes);
+  r.build_seconds = a.build_seconds;
+}
+
+struct Outcome {
+  std::optional<RenderMeasurement> m;
+  std::string error;
+  bool interrupted = false;
+};
+
+// Extrapolates each run of one scene and fills its record; `reference` is the run that
+// completed the most passes.
+void finish_scene_records(std::vector<RunRecord>& records, const std::vector<Outcome>& outcomes) {
+  std::optional<double> ref_rays;
+  std::string ref_accel;
+  int best_passes = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (outcomes[i].m && outcomes[i].m->sample.passes > best_passes) {
+      best_passes = outcomes[i].m->sample.passes;
+      ref_rays = rays_hit_per_pass(outcomes[i].m->sample);
+      ref_accel = records[i].accel;
+    }
+  }
+  double none_rate = kNone;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    RunRecord& r = records[i];
+    if (!outcomes[i].m) {
+      r.status = "failed";
+      r.note = outcomes[i].error;
+      continue;
+    }
+    const RenderMeasurement& m = *outcomes[i].m;
+    const RenderSample& s = m.sample;
+    r.triangles = num(m.triangles);
+    r.spheres = num(m.spheres);
+    r.tile = m.tile;
+    r.passes_done = passes_done(s);
+    r.measured_seconds = s.seconds;
+    r.rays = num(m.counters.rays);
+    r.rays_hit = num(m.counters.rays_hit);
+    r.rays_per_second = rays_per_second(s);
+    if (auto p = rays_hit_per_pass(s)) r.rays_hit_per_pass = *p;
+    r.gpu_bytes = num(m.gpu_bytes);
+    if (m.gpu_memory_mb) r.gpu_memory_mb = *m.gpu_memory_mb;
+    if (m.gpu_memory_used_mb) r.gpu_memory_used_mb = *m.gpu_memory_used_mb;
+    r.setup_seconds = m.setup_seconds;
+    fill_accel(r, m.accel);
+    try {
+      Extrapolation e = extrapolate(s, ref_rays);
+      r.status = e.basis == EstimateBasis::Measured ? "measured" : "estimated";
+      r.estimate_basis = basis_name(e.basis);
+      r.total_seconds = e.total_seconds;
+      r.ms_per_frame = e.ms_per_frame;
+      r.estimate_by_work_seconds = e.by_work_seconds;
+      if (e.by_rays_seconds) r.estimate_by_rays_seconds = *e.by_rays_seconds;
+      r.note = describe(s, e, ref_accel);
+      // The estimates rest on every accelerator tracing the same paths: say so where the
+      // rays per pass disagree with the reference's.
+      if (auto own = rays_hit_per_pass(s);
+          own && ref_rays && *ref_rays > 0.0 && std::fabs(*own / *ref_rays - 1.0) > 0.02) {
+        r.note +=
+            fmt::format("; note: {:.4g} rays hit per pass here, {:.4g} in the {} run", *own, *ref_rays, ref_accel);
+      }
+      if (outcomes[i].interrupted) r.note += " (the benchmark was interrupted)";
+    } catch (const Error& e) {
+      r.status = "failed";
+      r.note = e.what();
+    }
+    if (r.accel == "none" && r.status != "failed") none_rate = r.rays_per_second;
+  }
+  for (RunRecord& r : records) {
+    if (r.status != "failed" && has(none_rate) && none_rate > 0.0) r.speedup = r.rays_per_second / none_rate;
+  }
+}
+
+// The Embree reference of one scene, or why there is none.
+struct EmbreeSide {
+#if OCTRACE_HAVE_EMBREE
+  std::unique_ptr<EmbreeReference> ref;
+#endif
+  std::string error;
+};
+
+EmbreeSide make_embree(const GpuScene& gpu, bool wanted) {
+  EmbreeSide side;
+  if (!wanted) {
+    side.error = "Embree disabled (--no-embree)";
+    return side;
+  }
+#if OCTRACE_HAVE_EMBREE
+  try {
+    side.ref =
+        std::make_unique<EmbreeReference>(gpu, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  } catch (const Error& e) {
+    side.error = e.what();
+  }
+#else
+  (void)gpu;
+  side.error = "octrace was built without Embree (libembree-dev not found by CMake)";
+#endif
+  return side;
+}
+
+struct RaySet {
+  std::string name;
+  std::vector<gpu::RayQuery> rays;
+  std::vector<std::uint32_t> reference;  // hits of the agreement reference
+  std::string reference_name;
+  double embree_rate = kNone;
+};
+
+// Ray casting on one scene: Embree first (the reference where present), then each
+// accelerator on the GPU.
+void raycast_scene(const std::string& series, const std::string& name, const Scene& scene, const GpuScene& gpu,
+                   const std::vector<AccelKind>& accels, const AccelParams& params, int width, int height,
+                   std::size_t diffuse_rays, int repeats, double brute_tests, bool want_embree, const gpu::GlInfo& gl,
+                   std::vector<RaycastRecord>& out,
+                   const std::function<void(double fraction, double rate, const std::string& what)>& tick) {
+  std::vector<RaySet> sets(2);
+  sets[0].name = "primary";
+  sets[0].rays = make_primary_rays(scene, gpu, width, height, kRaySeed);
+  sets[1].name = "diffuse";
+  sets[1].rays = make_diffuse_rays(gpu, diffuse_rays, kRaySeed);
+  const double tris = num(gpu.triangles.size());
+  auto base = [&](const RaySet& set, const std::string& tracer) {
+    RaycastRecord r;
+    r.series = series;
+    r.scene = name;
+    r.rays = set.name;
+    r.tracer = tracer;
+    r.triangles = tris;
+    return r;
+  };
+  const double total_work = static_cast<double>(accels.size() + 1) * sets.size();
+  double done = 0.0;
+  EmbreeSide embree = make_embree(gpu, want_embree);
+  for (RaySet& set : sets) {
+    RaycastRecord r = base(set, "embree");
+#if OCTRACE_HAVE_EMBREE
+    if (embree.ref) {
+      EmbreeCast c = embree.ref->cast(set.rays, repeats);
+      r.status = "measured";
+      r.count = num(set.rays.size());
+      r.stride = 1;
+      r.seconds = c.seconds;
+      r.rays_per_second = c.seconds > 0.0 ? static_cast<double>(set.rays.size()) / c.seconds : kNone;
+      r.rays_hit = num(c.rays_hit);
+      r.build_seconds = embree.ref->build_seconds();
+      r.bytes = static_cast<double>(embree.ref->bytes());
+      r.note = fmt::format("Embree {} on the CPU, {} threads, rtcIntersect1", EmbreeReference::version(),
+                           embree.ref->threads());
+      set.embree_rate = r.rays_per_second;
+      set.reference = std::move(c.prims);
+      set.reference_name = "embree";
+    }
+#endif
+    if (r.status.empty()) {
+      r.status = "failed";
+      r.note = embree.error;
+    }
+    out.push_back(r);
+    tick(++done / total_work, r.rays_per_second, "embree " + set.name);
+  }
+  // The octree first: without Embree it is the reference for the others' agreement.
+  std::vector<AccelKind> order = accels;
+  std::stable_partition(order.begin(), order.end(), [](AccelKind k) { return k == AccelKind::Octree; });
+  for (AccelKind kind : order) {
+    std::optional<Accel> accel;
+    std::string error;
+    try {
+      accel = build_accel(kind, gpu, params);
+    } catch (const Error& e) {
+      error = e.what();
+    }
+    for (RaySet& set : sets) {
+      RaycastRecord r = base(set, accel_str(kind));
+      std::size_t stride = kind == AccelKind::None ? subset_stride(set.rays.size(), gpu.prim_count(), brute_tests) : 1;
+      try {
+        if (!accel) throw Error(error);
+        std::vector<gpu::RayQuery> rays = stride > 1 ? take_every(set.rays, stride) : set.rays;
+        RaycastMeasurement m = measure_raycast(gl, gpu, *accel, rays, kind == AccelKind::None ? 1 : repeats);
+        r.status = "measured";
+        r.count = num(m.count);
+        r.stride = num(stride);
+        r.seconds = m.seconds;
+        r.rays_per_second = m.rays_per_second();
+        r.rays_hit = num(m.rays_hit);
+        r.build_seconds = accel->stats.build_seconds;
+        r.bytes = num(accel->stats.bytes);
+        if (stride > 1) r.note = fmt::format("1 ray in {} of the set (brute force)", stride);
+        if (set.reference.empty() && kind == AccelKind::Octree) {
+          set.reference = m.prims;
+          set.reference_name = "octree";
+        } else if (!set.reference.empty()) {
+          std::vector<std::uint32_t> ref;
+          for (std::size_t i = 0; i < set.reference.size(); i += stride) ref.push_back(set.reference[i]);
+          r.agreement = agreement(m.prims, ref);
+          if (!r.note.empty()) r.note += "; ";
+          r.note +=
+              fmt::format("{:.4f} % of rays hit the same primitive as {}", r.agreement * 100.0, set.reference_name);
+        }
+        if (has(set.embree_rate) && set.embree_rate > 0.0) r.over_embree = r.rays_per_second / set.embree_rate;
+      } catch (const Error& e) {
+        r.status = "failed";
+        r.note = e.what();
+      }
+      out.push_back(r);
+      tick(++done / total_work, r.rays_per_second, accel_str(kind) + " " + set.name);
+    }
+  }
+}
+
+std::vector<AccelKind> accelerated_first(std::vector<AccelKind> accels) {
+  std::stable_partition(accels.begin(), accels.end(), [](AccelKind k) { return k != AccelKind::None; });
+  return accels;
+}
+
+}  // namespace
+
+void apply_quick(BenchOptions& o) {
+  o.quick = true;
+  o.width = o.height = 64;
+  o.spp = 8;
+  o.budget_seconds = 4.0;
+  o.scaling_budget_seconds = 2.0;
+  o.diffuse_rays = 1 << 14;
+  o.repeats = 1;
+  o.brute_tests = 2e7;
+}
+
+BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, const BenchProgressFn& progress) {
+  const auto bench_start = Clock::now();
+  const std::filesystem::path scene_dir = find_scene_dir(o.scene_dir);
+  prepare_out_dir(o.out);
+  std::vector<BenchScene> scenes;
+  for (const std::string& s : o.scenes.empty() ? thesis_scene_names() : o.scenes)
+    scenes.push_back(resolve_scene(s, scene_dir));
+  std::vector<AccelKind> scaling_accels;
+  for (AccelKind k : o.accels) {
+    if (k != AccelKind::None) scaling_accels.push_back(k);
+  }
+  const bool scaling = o.scaling && !scaling_accels.empty();
+
+  gpu::HeadlessContext context;
+  const gpu::GlInfo& gl = context.info();
+  BenchResults results;
+  results.machine = query_machine(context);
+  results.octrace_version = o.version;
+  BenchSettings& st = results.settings;
+  st.quick = o.quick;
+  st.width = o.width;
+  st.height = o.height;
+  st.spp = o.spp;
+  st.max_depth = o.max_depth;
+  st.budget_seconds = o.budget_seconds;
+  st.scaling_budget_seconds = o.scaling_budget_seconds;
+  st.diffuse_rays = o.diffuse_rays;
+  st.repeats = o.repeats;
+  st.brute_tests = o.brute_tests;
+  st.octree_params = fmt::format("leaf {}, depth {}", o.params.octree.leaf_size, o.params.octree.max_depth);
+  st.bvh_params = fmt::format("leaf {}, bins {}", o.params.bvh.leaf_size, o.params.bvh.bins);
+  st.command = o.command;
+#if OCTRACE_HAVE_EMBREE
+  results.embree = o.embree ? "Embree " + EmbreeReference::version() : "disabled (--no-embree)";
+  results.embree_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+#else
+  results.embree = "absent: octrace was built without Embree (libembree-dev not found by CMake)";
+#endif
+
+  const int steps_total = static_cast<int>(scenes.size() * (o.accels.size() + (o.raycast ? 1 : 0)) +
+                                           (scaling ? scaling_meshes().size() : 0));
+  Steps steps(steps_total, progress);
+  auto save = [&] {
+    results.machine.finished = local_time_iso();
+    results.machine.load_end = load_average();
+    results.wall_seconds = since(bench_start);
+    write_bench_reports(o.out, results);
+  };
+
+  for (const BenchScene& bs : scenes) {
+    if (stop.load()) break;
+    std::optional<Scene> scene;
+    std::string load_error;
+    double load_seconds = kNone;
+    try {
+      const auto t = Clock::now();
+      scene = load_scene(bs.file);
+      load_seconds = since(t);
+      scene->render.width = o.width;
+      scene->render.height = o.height;
+      scene->render.spp = o.spp;
+      if (o.max_depth >= 0) scene->render.max_depth = o.max_depth;
+    } catch (const Error& e) {
+      load_error = e.what();
+    }
+    std::vector<RunRecord> records(o.accels.size());
+    std::vector<Outcome> outcomes(o.accels.size());
+    for (std::size_t i = 0; i < o.accels.size(); ++i) {
+      RunRecord& r = records[i];
+      r.scene = bs.name;
+      r.label = bs.label;
+      r.scene_file = bs.file.string();
+      r.accel = accel_str(o.accels[i]);
+      r.width = o.width;
+      r.height = o.height;
+      r.spp = o.spp;
+      r.load_seconds = load_seconds;
+      if (scene) {
+        r.max_depth = scene->render.max_depth;
+        r.model_triangles = num(model_triangles(*scene));
+      }
+    }
+    for (AccelKind kind : accelerated_first(o.accels)) {
+      const std::size_t i =
+          static_cast<std::size_t>(std::find(o.accels.begin(), o.accels.end(), kind) - o.accels.begin());
+      steps.begin(fmt::format("{} {}", bs.name, accel_str(kind)));
+      if (!scene) {
+        outcomes[i].error = load_error;
+      } else if (stop.load()) {
+        outcomes[i].error = "not run: the benchmark was interrupted";
+      } else {
+        RenderBudget budget{o.spp, o.budget_seconds, 256, &stop};
+        try {
+          outcomes[i].m = measure_render(gl, *scene, kind, o.params, budget, sample_progress(steps, budget));
+          outcomes[i].interrupted = stop.load();
+        } catch (const Error& e) {
+          outcomes[i].error = e.what();
+        }
+      }
+      steps.end();
+    }
+    finish_scene_records(records, outcomes);
+    results.runs.insert(results.runs.end(), records.begin(), records.end());
+    save();
+    if (o.raycast) {
+      steps.begin("raycast " + bs.name);
+      if (scene && !stop.load()) {
+        GpuScene gpu = build_gpu_scene(*scene);
+        raycast_scene("table", bs.name, *scene, gpu, o.accels, o.params, o.width, o.height, o.diffuse_rays, o.repeats,
+                      o.brute_tests, o.embree, gl, results.raycast,
+                      [&](double f, double rate, const std::string& what) { steps.update(f, rate, what); });
+      }
+      steps.end();
+      save();
+    }
+  }
+
+  if (scaling) {
+    for (const ScalingMesh& mesh : scaling_meshes()) {
+      if (stop.load()) break;
+      steps.begin("scaling " + mesh.name);
+      const std::filesystem::path model = asset_dir(scene_dir) / mesh.model;
+      std::vector<ScalingRecord> rows(scaling_accels.size());
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        rows[i].mesh = mesh.name;
+        rows[i].model_file = model.string();
+        rows[i].accel = accel_str(scaling_accels[i]);
+        rows[i].triangles = num(mesh.nominal_triangles);
+      }
+      try {
+        const auto t = Clock::now();
+        Scene scene = load_scene_with_model(scene_dir / ("cornell-" + mesh.base_scene + ".json"), model);
+        const double load_seconds = since(t);
+        scene.render.width = o.width;
+        scene.render.height = o.height;
+        scene.render.spp = o.spp;
+        if (o.max_depth >= 0) scene.render.max_depth = o.max_depth;
+        const double model_tris = num(model_triangles(scene));
+        const GpuScene gpu = build_gpu_scene(scene);
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          ScalingRecord& r = rows[i];
+          r.triangles = model_tris;
+          r.load_seconds = load_seconds;
+          RenderBudget budget{o.spp, o.scaling_budget_seconds, 256, &stop};
+          try {
+            RenderMeasurement m =
+                measure_render(gl, scene, scaling_accels[i], o.params, budget, [&](const RenderSample& s) {
+                  double f = std::min(1.0, s.seconds / std::max(1e-9, budget.seconds));
+                  steps.update(0.6 * (static_cast<double>(i) + f) / rows.size(), rays_per_second(s), rows[i].accel);
+                });
+            const double tris = num(m.triangles);
+            r.scene_triangles = tris;
+            // A second build, for the build time (the faster of the two) and for the GPU
+            // bytes of the scene alone: geometry, normals, materials, lights and the
+            // accelerator, without the image's accumulation buffer.
+            const Accel accel = build_accel(scaling_accels[i], gpu, o.params);
+            const RayCaster scene_buffers(gl, gpu, accel);
+            r.status = "measured";
+            r.build_seconds = std::min(m.accel.build_seconds, accel.stats.build_seconds);
+            r.nodes = num(m.accel.nodes);
+            r.height_levels = m.accel.height;
+            r.accel_bytes = num(m.accel.bytes);
+            r.bytes_per_triangle = r.accel_bytes / tris;
+            r.gpu_bytes = num(scene_buffers.gpu_bytes());
+            r.gpu_bytes_per_triangle = r.gpu_bytes / tris;
+            r.passes_done = passes_done(m.sample);
+            r.render_seconds = m.sample.seconds;
+            r.rays_per_second = rays_per_second(m.sample);
+            r.note = fmt::format("{:.4g} spp at {}x{} in {:.1f} s", r.passes_done, o.width, o.height, r.render_seconds);
+          } catch (const Error& e) {
+            r.status = "failed";
+            r.note = e.what();
+          }
+        }
+        if (o.raycast && !stop.load()) {
+          const std::size_t before = results.raycast.size();
+          raycast_scene("scaling", mesh.name, scene, gpu, scaling_accels, o.params, o.width, o.height, o.diffuse_rays,
+                        o.repeats, o.brute_tests, o.embree, gl, results.raycast,
+                        [&](double f, double rate, const std::string& what) {
+                          steps.update(0.6 + 0.4 * f, rate, "raycast " + what);
+                        });
+          for (std::size_t k = before; k < results.raycast.size(); ++k) {
+            const RaycastRecord& c = results.raycast[k];
+            for (ScalingRecord& r : rows) {
+              if (r.accel != c.tracer || c.status != "measured") continue;
+              (c.rays == "primary" ? r.primary_rays_per_second : r.diffuse_rays_per_second) = c.rays_per_second;
+            }
+          }
+        }
+      } catch (const Error& e) {
+        for (ScalingRecord& r : rows) {
+          r.status = "failed";
+          r.note = e.what();
+        }
+      }
+      results.scaling.insert(results.scaling.end(), rows.begin(), rows.end());
+      steps.end();
+      save();
+    }
+  }
+  save();
+  return results;
+}
+
+}  // namespace ot::bench

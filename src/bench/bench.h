@@ -1,0 +1,72 @@
+// octrace bench: the thesis's Table 6.2 (its four scenes with no accelerator, the octree
+// and the BVH), ray casting alone with Embree beside it, and the scaling series. Every
+// run is measured on one OpenGL context, one after another; reports are rewritten after
+// each step, so an interrupted benchmark leaves what it measured.
+#pragma once
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "accel/accel.h"
+#include "bench/results.h"
+
+namespace ot::bench {
+
+struct BenchOptions {
+  bool quick = false;
+  int spp = 1000;
+  int width = 600, height = 600;
+  int max_depth = -1;               // -1: the scene's
+  std::vector<std::string> scenes;  // names or scene files; empty: the thesis's four
+  std::vector<AccelKind> accels{AccelKind::None, AccelKind::Octree, AccelKind::Bvh};
+  std::filesystem::path out = "bench-results";
+  std::filesystem::path scene_dir;  // empty: found (see scenes.h)
+  double budget_seconds = 120.0;    // per run of the table; 0: render every pass
+  double scaling_budget_seconds = 30.0;
+  bool scaling = true, raycast = true, embree = true, plots = true;
+  std::size_t diffuse_rays = 1 << 20;
+  int repeats = 3;
+  double brute_tests = 5e8;  // brute-force ray casting: about this many ray-primitive tests
+  AccelParams params;
+  std::string command;  // the command line, for the report
+  std::string version;  // octrace's
+};
+
+// The settings --quick stands for (small image, few samples, short budgets).
+void apply_quick(BenchOptions& o);
+
+struct BenchProgress {
+  int step = 0, steps = 0;  // this step (from 0) of all
+  std::string what;         // "dragon none", "raycast hubble", "scaling dragon-871k bvh"
+  double fraction = 0.0;    // of this step
+  double rays_per_second = 0.0;
+  std::string detail;  // "12/1000 spp"
+};
+using BenchProgressFn = std::function<void(const BenchProgress&)>;
+
+// Throws ot::Error for bad options or no OpenGL; problems of single runs are recorded.
+BenchResults run_bench(const BenchOptions& options, const std::atomic<bool>& stop, const BenchProgressFn& progress);
+
+// The octree parameter sweep (`octrace bench --sweep-octree`).
+struct SweepOptions {
+  bool quick = false;
+  std::vector<std::string> scenes{"bunny", "deer", "dragon"};
+  std::vector<int> leaf_sizes{4, 8, 16, 32, 64};
+  std::vector<int> max_depths{8, 10, 12, 14, 16};
+  int width = 600, height = 600;
+  int spp = 1000;
+  double budget_seconds = 10.0;  // path tracing per point
+  std::size_t diffuse_rays = 1 << 18;
+  int repeats = 1;
+  int rounds = 2;  // the grid is measured this many times; each point keeps its best
+  std::filesystem::path out = "bench-results";
+  std::filesystem::path scene_dir;
+  bool plots = true;
+  std::string command, version;
+};
+void apply_quick(SweepOptions& o);
+SweepResults run_sweep(const SweepOptions& options, const std::atomic<bool>& stop, const BenchProgressFn& progress);
+
+}  // namespace ot::bench

@@ -1,0 +1,163 @@
+#include "bench/runner.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "bench/machine.h"
+#include "core/error.h"
+
+namespace ot::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::optional<double> used_gpu_memory_mb(const gpu::GlInfo& gl) {
+  if (!gl.nvx_memory_info) return std::nullopt;
+  GLint dedicated = 0;
+  glGetIntegerv(0x9047 /* GPU_MEMORY_INFO_DEDICATED_VIDMEM_NVX */, &dedicated);
+  std::optional<double> free = free_gpu_memory_mb(gl);
+  if (!free) return std::nullopt;
+  return static_cast<double>(dedicated) * 1024.0 / 1e6 - *free;
+}
+
+}  // namespace
+
+RenderMeasurement measure_render(const gpu::GlInfo& gl, Scene& scene, AccelKind accel, const AccelParams& params,
+                                 const RenderBudget& budget, const SampleFn& on_sample) {
+  RenderMeasurement m;
+  glFinish();
+  const std::optional<double> free_before = free_gpu_memory_mb(gl);
+  const auto setup_start = Clock::now();
+  RendererOptions options;
+  options.accel = accel;
+  options.accel_params = params;
+  options.tile = budget.tile;
+  Renderer renderer(gl, scene, options);
+  renderer.prepare();
+  glFinish();
+  m.setup_seconds = since(setup_start);
+  m.accel = renderer.accel_stats();
+  m.triangles = renderer.gpu_scene().triangles.size();
+  m.spheres = renderer.gpu_scene().spheres.size();
+
+  // With a budget, one probe tile of 16x16 pixels (rendered, then forgotten) gives the
+  // time per pixel, and the tile edge is chosen so that a tile takes about a hundredth of
+  // the budget: the budget is checked after each tile, and a GPU still gets tiles big
+  // enough to fill it.
+  std::uint64_t base_rays = 0, base_hits = 0;
+  double probe_pass_seconds = 0.0;
+  m.tile = budget.tile;
+  if (budget.seconds > 0.0) {
+    renderer.set_tile(16);
+    const auto probe = Clock::now();
+    renderer.render_tiles(1);
+    glFinish();
+    const double t = std::max(1e-6, since(probe));
+    RenderCounters c = renderer.counters();
+    base_rays = c.rays;
+    base_hits = c.rays_hit;
+    renderer.reset();
+    probe_pass_seconds = t * renderer.tiles_per_pass();
+    const double target = std::clamp(budget.seconds / 100.0, 0.02, 2.0);
+    const int edge = static_cast<int>(16.0 * std::sqrt(target / t));
+    m.tile = std::clamp(edge / 16 * 16, 16, std::max(16, budget.tile));
+    renderer.set_tile(m.tile);
+  }
+
+  RenderSample& s = m.sample;
+  s.spp_target = budget.spp;
+  s.tiles_per_pass = renderer.tiles_per_pass();
+  const auto start = Clock::now();
+  auto over_budget = [&] {
+    return (budget.seconds > 0.0 && since(start) >= budget.seconds) || (budget.stop && budget.stop->load());
+  };
+  auto hits = [&] { return renderer.counters().rays_hit - base_hits; };
+  // While passes are quick, the clock is read once per pass (reading the counters waits
+  // for the GPU); when a pass takes over a second, after each tile too, with glFinish,
+  // so that a slow pass (brute force) cannot overrun the budget by more than a tile.
+  bool slow = budget.seconds > 0.0 && probe_pass_seconds > 1.0;
+  bool stopped = false;
+  while (renderer.samples() < budget.spp && !stopped) {
+    const auto pass_start = Clock::now();
+    s.tiles = 0;
+    bool finished = false;
+    while (!finished) {
+      finished = renderer.render_tiles(1);
+      if (finished) break;
+      ++s.tiles;
+      if (slow) {
+        glFinish();
+        s.seconds = since(start);
+        s.rays_hit = hits();
+        if (on_sample) on_sample(s);
+        if (over_budget()) {
+          stopped = true;
+          break;
+        }
+      }
+    }
+    if (finished) {
+      s.tiles = 0;
+      s.passes = renderer.samples();
+      s.rays_hit = s.rays_hit_full_passes = hits();
+      slow = budget.seconds > 0.0 && since(pass_start) > 1.0;
+    }
+    s.seconds = since(start);
+    if (on_sample) on_sample(s);
+    if (over_budget()) stopped = true;
+  }
+  glFinish();
+  s.seconds = since(start);
+  m.counters = renderer.counters();
+  m.counters.rays -= base_rays;
+  m.counters.rays_hit -= base_hits;
+  s.rays_hit = m.counters.rays_hit;
+  m.gpu_bytes = renderer.gpu_bytes();
+  if (std::optional<double> free_after = free_gpu_memory_mb(gl); free_before && free_after) {
+    m.gpu_memory_mb = *free_before - *free_after;
+  }
+  m.gpu_memory_used_mb = used_gpu_memory_mb(gl);
+  return m;
+}
+
+RaycastMeasurement measure_raycast(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& accel,
+                                   const std::vector<gpu::RayQuery>& rays, int repeats) {
+  RayCaster caster(gl, scene, accel);
+  RaycastResult r = caster.cast(rays, false, repeats);
+  RaycastMeasurement m;
+  m.count = rays.size();
+  m.seconds = r.seconds;
+  m.rays_hit = r.rays_hit;
+  m.prims.reserve(r.hits.size());
+  for (const gpu::HitRecord& h : r.hits) m.prims.push_back(h.prim);
+  return m;
+}
+
+std::size_t subset_stride(std::size_t rays, std::size_t prims, double tests) {
+  if (rays == 0 || prims == 0) return 1;
+  double fit = tests / static_cast<double>(prims);  // rays that fit
+  if (fit >= static_cast<double>(rays)) return 1;
+  return static_cast<std::size_t>(std::ceil(static_cast<double>(rays) / std::max(1.0, fit)));
+}
+
+std::vector<gpu::RayQuery> take_every(const std::vector<gpu::RayQuery>& rays, std::size_t stride) {
+  stride = std::max<std::size_t>(1, stride);
+  std::vector<gpu::RayQuery> out;
+  out.reserve(rays.size() / stride + 1);
+  for (std::size_t i = 0; i < rays.size(); i += stride) out.push_back(rays[i]);
+  return out;
+}
+
+double agreement(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
+  if (a.size() != b.size()) throw Error("cannot compare hits of ray sets of different sizes");
+  if (a.empty()) return 1.0;
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) same += a[i] == b[i];
+  return static_cast<double>(same) / static_cast<double>(a.size());
+}
+
+}  // namespace ot::bench

@@ -1,0 +1,215 @@
+// The benchmark's arithmetic and reports, without a GPU: extrapolation of budgeted runs,
+// ray subsets, agreement, CSV quoting, the Markdown table's layout and the JSON keys, and
+// the scaling series' scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "bench/extrapolate.h"
+#include "bench/report.h"
+#include "bench/runner.h"
+#include "bench/scenes.h"
+#include "core/error.h"
+
+namespace ot::bench {
+namespace {
+
+RenderSample sample(int target, int passes, int tiles, int tiles_per_pass, double seconds, std::uint64_t hits,
+                    std::uint64_t hits_full) {
+  RenderSample s;
+  s.spp_target = target;
+  s.passes = passes;
+  s.tiles = tiles;
+  s.tiles_per_pass = tiles_per_pass;
+  s.seconds = seconds;
+  s.rays_hit = hits;
+  s.rays_hit_full_passes = hits_full;
+  return s;
+}
+
+TEST(BenchExtrapolate, CompleteRunIsMeasured) {
+  RenderSample s = sample(10, 10, 0, 9, 5.0, 1000, 1000);
+  Extrapolation e = extrapolate(s, 100.0);
+  EXPECT_EQ(e.basis, EstimateBasis::Measured);
+  EXPECT_DOUBLE_EQ(e.total_seconds, 5.0);
+  EXPECT_DOUBLE_EQ(e.ms_per_frame, 500.0);
+  EXPECT_TRUE(is_complete(s));
+}
+
+TEST(BenchExtrapolate, ByRaysWhenAReferenceExists) {
+  // 2.5 passes in 10 s, 250 hits: 25 rays/s; the reference says 100 hits per pass, so
+  // 1000 passes hold 100,000 hits: 4000 s.
+  RenderSample s = sample(1000, 2, 4, 8, 10.0, 250, 200);
+  EXPECT_DOUBLE_EQ(passes_done(s), 2.5);
+  EXPECT_DOUBLE_EQ(rays_per_second(s), 25.0);
+  Extrapolation e = extrapolate(s, 100.0);
+  EXPECT_EQ(e.basis, EstimateBasis::Rays);
+  EXPECT_DOUBLE_EQ(e.total_seconds, 4000.0);
+  EXPECT_DOUBLE_EQ(e.ms_per_frame, 4000.0);
+  EXPECT_DOUBLE_EQ(e.by_work_seconds, 10.0 / 2.5 * 1000.0);
+  ASSERT_TRUE(e.by_rays_seconds.has_value());
+  EXPECT_DOUBLE_EQ(*e.by_rays_seconds, 4000.0);
+}
+
+TEST(BenchExtrapolate, ByWorkWithoutReference) {
+  RenderSample s = sample(100, 0, 3, 12, 6.0, 30, 0);
+  EXPECT_FALSE(rays_hit_per_pass(s).has_value());
+  Extrapolation e = extrapolate(s, std::nullopt);
+  EXPECT_EQ(e.basis, EstimateBasis::Work);
+  EXPECT_DOUBLE_EQ(e.total_seconds, 6.0 / 0.25 * 100.0);
+  EXPECT_FALSE(e.by_rays_seconds.has_value());
+}
+
+TEST(BenchExtrapolate, RaysPerPassCountsCompletePassesOnly) {
+  RenderSample s = sample(100, 4, 2, 9, 1.0, 470, 400);
+  ASSERT_TRUE(rays_hit_per_pass(s).has_value());
+  EXPECT_DOUBLE_EQ(*rays_hit_per_pass(s), 100.0);
+}
+
+TEST(BenchExtrapolate, NothingRenderedIsAnError) {
+  EXPECT_THROW(extrapolate(sample(100, 0, 0, 9, 1.0, 0, 0), std::nullopt), Error);
+  EXPECT_THROW(extrapolate(sample(100, 1, 0, 9, 0.0, 10, 10), std::nullopt), Error);
+}
+
+TEST(BenchExtrapolate, DescriptionSaysWhatWasDone) {
+  RenderSample s = sample(1000, 0, 3, 100, 60.0, 300, 0);
+  std::string d = describe(s, extrapolate(s, 1e6), "octree");
+  EXPECT_NE(d.find("3 of 100 tiles of the first pass"), std::string::npos) << d;
+  EXPECT_NE(d.find("octree"), std::string::npos) << d;
+  EXPECT_EQ(d.rfind("estimate", 0), 0u) << d;
+  RenderSample full = sample(10, 10, 0, 9, 2.0, 10, 10);
+  EXPECT_EQ(describe(full, extrapolate(full, std::nullopt), "").rfind("measured", 0), 0u);
+}
+
+TEST(BenchRaySubset, StrideKeepsBruteForceWithinItsTests) {
+  EXPECT_EQ(subset_stride(1000, 10, 1e6), 1u);
+  EXPECT_EQ(subset_stride(360000, 100000, 2e9), 18u);  // 20,000 rays fit
+  std::size_t stride = subset_stride(360000, 100012, 2e9);
+  EXPECT_LE(360000.0 / stride * 100012.0, 2e9 * 1.0001);
+  std::vector<gpu::RayQuery> rays(10);
+  for (std::size_t i = 0; i < rays.size(); ++i) rays[i].tmin = static_cast<float>(i);
+  std::vector<gpu::RayQuery> every3 = take_every(rays, 3);
+  ASSERT_EQ(every3.size(), 4u);
+  EXPECT_EQ(every3[3].tmin, 9.0f);
+}
+
+TEST(BenchAgreement, CountsEqualPrimitives) {
+  EXPECT_DOUBLE_EQ(agreement({1, 2, OT_NO_PRIM, 4}, {1, 3, OT_NO_PRIM, 4}), 0.75);
+  EXPECT_THROW(agreement({1}, {1, 2}), Error);
+}
+
+TEST(BenchReport, CsvQuotingAndThousands) {
+  EXPECT_EQ(csv_field("plain"), "plain");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(thousands(13098125.0), "13,098,125");
+  EXPECT_EQ(thousands(641.0), "641");
+  EXPECT_EQ(thousands(kNone), "–");
+}
+
+BenchResults example() {
+  BenchResults r;
+  r.machine.gl_renderer = "test renderer";
+  r.machine.cpu_model = "test cpu";
+  r.machine.cores = 2;
+  r.settings.width = r.settings.height = 600;
+  r.settings.spp = 1000;
+  r.settings.command = "octrace bench";
+  for (const char* accel : {"none", "octree", "bvh"}) {
+    RunRecord run;
+    run.scene = "bunny";
+    run.label = "1 bunny (simplified)";
+    run.accel = accel;
+    run.model_triangles = 336;
+    run.triangles = 348;
+    run.status = std::string(accel) == "none" ? "estimated" : "measured";
+    run.note = std::string(accel) == "none" ? "estimate: from a, b and \"c\"" : "measured";
+    run.total_seconds = std::string(accel) == "none" ? 535.2 : 181.4;
+    run.rays_per_second = std::string(accel) == "none" ? 4439461 : 13098125;
+    run.speedup = run.rays_per_second / 4439461;
+    if (std::string(accel) != "none") {
+      run.nodes = 641;
+      run.height_levels = 7;
+    }
+    r.runs.push_back(run);
+  }
+  RunRecord failed;
+  failed.scene = "dragon";
+  failed.label = "4 Stanford dragon";
+  failed.accel = "none";
+  failed.status = "failed";
+  failed.note = "the GPU driver ended shader loops early";
+  r.runs.push_back(failed);
+  return r;
+}
+
+TEST(BenchReport, MarkdownIsLaidOutLikeTable62) {
+  std::string md = bench_markdown(example());
+  EXPECT_NE(md.find("| scene | triangles | variant | total time [s] | ms per frame | GPU memory [MB] |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| 1 bunny (simplified) | 336 (348 in all) | no accelerator | ≈ 535.2 [1]"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("|  |  | octree | 181.4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("|  |  | BVH | 181.4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 641 | 7 | 13,098,125 | 3.0× |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 4 Stanford dragon | – | no accelerator | failed [2] |"), std::string::npos) << md;
+  EXPECT_NE(md.find("2. the GPU driver ended shader loops early"), std::string::npos) << md;
+}
+
+TEST(BenchReport, CsvHasAHeaderAndARowPerRun) {
+  BenchResults r = example();
+  std::string csv = runs_csv(r.runs);
+  std::size_t lines = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n'));
+  EXPECT_EQ(lines, r.runs.size() + 1);
+  EXPECT_EQ(csv.rfind("scene,label,accel,status,", 0), 0u);
+  EXPECT_NE(csv.find("\"estimate: from a, b and \"\"c\"\"\""), std::string::npos) << csv;
+  // Every row has as many fields as the header: no unquoted comma slipped through.
+  EXPECT_NE(csv.find(",failed,"), std::string::npos);
+}
+
+TEST(BenchReport, JsonHoldsEveryFigureAndTheMachine) {
+  nlohmann::json j = nlohmann::json::parse(bench_json(example()));
+  for (const char* key : {"octrace", "machine", "settings", "embree", "runs", "raycast", "scaling", "wall_seconds"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"gl_renderer", "cpu_model", "cores", "load_average_start"})
+    EXPECT_TRUE(j["machine"].contains(key)) << key;
+  ASSERT_EQ(j["runs"].size(), 4u);
+  const auto& none = j["runs"][0];
+  for (const char* key : {"total_seconds", "ms_per_frame", "gpu_bytes", "gpu_memory_mb", "accel_nodes", "accel_height",
+                          "rays_per_second", "speedup", "status", "note", "estimate_basis"})
+    EXPECT_TRUE(none.contains(key)) << key;
+  EXPECT_TRUE(none["gpu_memory_mb"].is_null());  // unknown stays unknown
+  EXPECT_EQ(j["runs"][1]["accel_nodes"], 641);
+  EXPECT_EQ(j["runs"][3]["status"], "failed");
+}
+
+TEST(BenchScenes, ThesisScenesAndScalingSeries) {
+  const std::filesystem::path dir = OCTRACE_SCENE_DIR;
+  for (const std::string& name : thesis_scene_names()) {
+    BenchScene s = resolve_scene(name, dir);
+    EXPECT_TRUE(std::filesystem::exists(s.file)) << s.file;
+  }
+  EXPECT_THROW(resolve_scene("moon", dir), Error);
+  std::set<std::string> names;
+  std::uint64_t last = 0;
+  for (const ScalingMesh& m : scaling_meshes()) {
+    EXPECT_TRUE(names.insert(m.name).second);
+    EXPECT_GT(m.nominal_triangles, last);  // in order of size
+    last = m.nominal_triangles;
+  }
+  EXPECT_GE(last, 1100000u);
+}
+
+TEST(BenchScenes, ModelReplacedInABaseScene) {
+  const std::filesystem::path dir = OCTRACE_SCENE_DIR;
+  Scene s = load_scene_with_model(dir / "cornell-bunny.json",
+                                  std::filesystem::path(OCTRACE_ASSET_DIR) / "deer" / "deer_1508.obj");
+  EXPECT_EQ(model_triangles(s), 1508u);
+  EXPECT_GT(s.triangles().size(), 1508u);  // the box is still there
+  EXPECT_THROW(load_scene_with_model(dir / "cornell-bunny.json", "/nonexistent/model.obj"), Error);
+}
+
+}  // namespace
+}  // namespace ot::bench
