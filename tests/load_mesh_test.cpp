@@ -2,6 +2,8 @@
 // GLB), counts checked against the asset list, and bad files as one-line errors.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <filesystem>
 
 #include "core/error.h"
@@ -84,6 +86,20 @@ TEST(LoadMesh, BadFilesAreOneLineErrors) {
   EXPECT_NE(error_of(data("empty.obj")).find("empty"), std::string::npos);
   EXPECT_NE(error_of(data("not_gzip.ply.gz")).find("gzip"), std::string::npos);
   EXPECT_NE(error_of(OCTRACE_TEST_DATA_DIR).find("not a regular file"), std::string::npos);
+}
+
+// A 1 KB GLB whose chunk sizes made the importer take 2.2 GB (found by fuzzing): the
+// importer's process has an address-space budget, so the file fails fast and small.
+// (Not under AddressSanitizer, whose shadow memory rules out such a limit.)
+TEST(LoadMesh, ImporterMemoryIsBounded) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "no address-space budget under AddressSanitizer";
+#endif
+  const std::string file = std::string(OCTRACE_TEST_DATA_DIR) + "/bad/chunk_claims_gigabytes.glb";
+  EXPECT_THROW(load_mesh(file), Error);
+  struct rusage usage {};
+  ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 512 * 1024) << "the importer's process grew to " << usage.ru_maxrss << " KB";
 }
 
 TEST(LoadMesh, NanAndInfCoordinatesLoadButAreFlaggedLater) {

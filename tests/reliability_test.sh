@@ -137,6 +137,7 @@ truncated.glb                  error    truncated.glb
 bad_magic.glb                  error    bad_magic.glb
 chunk_past_end.glb             error    chunk_past_end.glb
 empty.glb                      error    empty
+chunk_claims_gigabytes.glb     error    chunk_claims_gigabytes.glb
 nan_inf.ply                    render   degenerate
 huge_coordinates.obj           render   degenerate
 zero_area.obj                  render   degenerate

@@ -17,6 +17,7 @@
 #include <functional>
 
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -408,7 +409,40 @@ void write_all(int fd, const std::string& bytes) {
 
 // Runs `load` in a child process; returns its mesh or throws its error, or an error of
 // our own if it crashed or ran past the time limit.
-Mesh load_isolated(const std::string& name, double limit_seconds, const std::function<Mesh()>& load) {
+// Whether this build runs under AddressSanitizer, whose shadow memory an address-space
+// limit would cut off.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+// The importer believes the size fields of malformed files: a 1 KB GLB made it reserve
+// 2.2 GB and spend 13 s before it failed. So the child may grow its address space by a
+// budget that follows the file's size (2 GiB, plus 128 bytes per byte of file, 512 for
+// gzip), where an allocation beyond it fails (std::bad_alloc -> an error naming the file).
+void limit_address_space(std::uintmax_t file_bytes, bool gzipped) {
+  if (kAddressSanitizer) return;
+  std::ifstream statm("/proc/self/statm");
+  std::uintmax_t pages = 0;
+  if (!(statm >> pages)) return;
+  const std::uintmax_t per_byte = gzipped ? 512 : 128;
+  const std::uintmax_t now = pages * static_cast<std::uintmax_t>(::sysconf(_SC_PAGESIZE));
+  const std::uintmax_t budget =
+      (std::uintmax_t(2) << 30) + std::min<std::uintmax_t>(file_bytes, std::uintmax_t(1) << 40) * per_byte;
+  struct rlimit limit {};
+  limit.rlim_cur = limit.rlim_max = static_cast<rlim_t>(now + budget);
+  ::setrlimit(RLIMIT_AS, &limit);
+}
+
+Mesh load_isolated(const std::string& name, double limit_seconds, const std::function<void()>& child_setup,
+                   const std::function<Mesh()>& load) {
   int fds[2];
   if (::pipe(fds) != 0) throw Error(name, std::string("cannot create a pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
@@ -423,6 +457,7 @@ Mesh load_isolated(const std::string& name, double limit_seconds, const std::fun
     std::string answer;
     std::string message;
     try {
+      if (child_setup) child_setup();
       answer = serialize(load());
     } catch (const Error& e) {
       message = e.what();
@@ -501,7 +536,12 @@ Mesh load_mesh_from_memory(const std::string& bytes, const std::string& format_h
 Mesh load_mesh(const std::filesystem::path& file) { return load_mesh(file, time_limit(file)); }
 
 Mesh load_mesh(const std::filesystem::path& file, double time_limit_seconds) {
-  return load_isolated(file.string(), time_limit_seconds, [&] { return load_mesh_in_process(file); });
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  const bool gzipped = lower(file.extension().string()) == ".gz";
+  return load_isolated(
+      file.string(), time_limit_seconds, [&] { limit_address_space(ec ? 0 : size, gzipped); },
+      [&] { return load_mesh_in_process(file); });
 }
 
 Mesh load_mesh_in_process(const std::filesystem::path& file) {
