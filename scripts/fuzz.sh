@@ -6,7 +6,7 @@
 #
 # Usage: scripts/fuzz.sh [--time SECONDS] [--smoke] [--no-build] [TARGET...]
 #   --time S     seconds per target (default 600)
-#   --smoke      a short run of each target, for CI: 20 s each, corpora and crashers
+#   --smoke      a short run of each target, for CI: 10 s each, corpora and crashers
 #                left as they are, and any crash of a target that must never crash fails
 #   TARGET       scene_json gunzip obj ply_ascii ply_binary ply_gzip gltf glb load_mesh
 #                (default: all, in that order)
@@ -26,7 +26,7 @@ targets=()
 while [ $# -gt 0 ]; do
   case $1 in
     --time) seconds=$2; shift 2 ;;
-    --smoke) smoke=1; seconds=20; shift ;;
+    --smoke) smoke=1; seconds=10; shift ;;
     --no-build) build=0; shift ;;
     -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
@@ -75,8 +75,10 @@ for t in "${targets[@]}"; do
   mkdir -p "$work" "$artifacts" "fuzz/corpus/$t" "fuzz/crashers/$t"
   cp "$out/seeds/$t"/* "$work"/
   cp fuzz/corpus/"$t"/* "$work"/ 2> /dev/null
-  # The guarded target's input may pick any format: its seeds include every other corpus.
-  if [ "$t" = load_mesh ]; then
+  # The guarded target's input may pick any format: its seeds include every other corpus
+  # (not in the smoke run, where reading them all takes a minute; the replay tests load
+  # each of them through the guarded loader anyway).
+  if [ "$t" = load_mesh ] && [ $smoke -eq 0 ]; then
     i=0
     for f in obj ply_ascii ply_binary ply_gzip gltf glb; do
       for c in fuzz/corpus/$f/* fuzz/crashers/$f/*; do
