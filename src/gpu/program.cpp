@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 
 #include "core/error.h"
@@ -56,23 +57,28 @@ GLuint compile_stage(GLenum stage, std::string_view file, const ExpandedShader& 
   return shader;
 }
 
+// Links the compiled stages into a program (deleting the stages); throws naming `file`
+// and the line of `source` that the driver's message points to.
+GLuint link_program(std::initializer_list<GLuint> stages, std::string_view file, const ExpandedShader& source) {
+  GLuint id = glCreateProgram();
+  for (GLuint stage : stages) glAttachShader(id, stage);
+  glLinkProgram(id);
+  for (GLuint stage : stages) glDeleteShader(stage);
+  GLint ok = 0;
+  glGetProgramiv(id, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    std::string log = map_shader_log(info_log(id, true), source);
+    glDeleteProgram(id);
+    fail(file, log, "link error");
+  }
+  return id;
+}
+
 }  // namespace
 
 Program::Program(std::string_view file, const Defines& defines) : name_(file) {
   ExpandedShader source = expand_shader(file, defines);
-  GLuint shader = compile_stage(GL_COMPUTE_SHADER, file, source);
-  id_ = glCreateProgram();
-  glAttachShader(id_, shader);
-  glLinkProgram(id_);
-  glDeleteShader(shader);
-  GLint ok = 0;
-  glGetProgramiv(id_, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    std::string log = map_shader_log(info_log(id_, true), source);
-    glDeleteProgram(id_);
-    id_ = 0;
-    fail(file, log, "link error");
-  }
+  id_ = link_program({compile_stage(GL_COMPUTE_SHADER, file, source)}, file, source);
 }
 
 Program::Program(std::string_view vertex_file, std::string_view fragment_file, const Defines& defines)
@@ -87,21 +93,8 @@ Program::Program(std::string_view vertex_file, std::string_view fragment_file, c
     glDeleteShader(vs);
     throw;
   }
-  id_ = glCreateProgram();
-  glAttachShader(id_, vs);
-  glAttachShader(id_, fs);
-  glLinkProgram(id_);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(id_, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    // Link messages rarely carry a line; map them against the fragment stage's files.
-    std::string log = map_shader_log(info_log(id_, true), fragment);
-    glDeleteProgram(id_);
-    id_ = 0;
-    fail(fragment_file, log, "link error");
-  }
+  // Link messages rarely carry a line; they are mapped against the fragment stage's files.
+  id_ = link_program({vs, fs}, fragment_file, fragment);
 }
 
 Program::~Program() {
