@@ -35,6 +35,9 @@ void check_bvh(const GpuScene& gpu, const BvhParams& params) {
     height = std::max(height, depth);
     for (std::uint32_t k = 0; k < n.count; ++k) {
       std::uint32_t prim = a.prim_indices[n.first + k];
+      if (k > 0) {
+        EXPECT_LT(a.prim_indices[n.first + k - 1], prim) << "a leaf's list must ascend (triangles first)";
+      }
       ++seen[prim];
       EXPECT_TRUE(inside(gpu.prim_bounds(prim), n.bmin, n.bmax));
     }

@@ -108,8 +108,8 @@ TEST(Intersect, ClosestHitPrefersLowerIdOnTies) {
   fx.tris = {tri({0, 0, 0}, {1, 0, 0}, {0, 1, 0}), tri({0, 0, 0}, {1, 0, 0}, {0, 1, 0})};
   fx.bind();
   SceneKernel::Hit best{OT_INF, OT_NO_PRIM, vec2(0.0f)};
-  fx.k.consider_prim(1, vec3(0.1f, 0.1f, 1.0f), vec3(0, 0, -1), 0.0f, best);
-  fx.k.consider_prim(0, vec3(0.1f, 0.1f, 1.0f), vec3(0, 0, -1), 0.0f, best);
+  fx.k.consider_triangle(1, vec3(0.1f, 0.1f, 1.0f), vec3(0, 0, -1), 0.0f, best);
+  fx.k.consider_triangle(0, vec3(0.1f, 0.1f, 1.0f), vec3(0, 0, -1), 0.0f, best);
   EXPECT_EQ(best.prim, 0u);
 }
 

@@ -53,7 +53,11 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
   Accel a = build_octree(gpu, params);
   std::vector<Cell> leaves = leaves_of(a);
   std::uint64_t refs = 0, interior = 0;
-  for (const gpu::OctreeNode& n : a.octree_nodes) interior += n.count >= OT_OCTREE_INTERIOR;
+  for (const gpu::OctreeNode& n : a.octree_nodes) {
+    if (n.count < OT_OCTREE_INTERIOR) continue;
+    ++interior;
+    EXPECT_EQ(n.first % 8u, 1u) << "children must form an aligned group (the traversal stores first / 8)";
+  }
   EXPECT_EQ(a.stats.nodes, 1 + 8 * interior);
   EXPECT_EQ(a.stats.leaves, leaves.size());
   const float margin =
@@ -69,6 +73,9 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
     Aabb wide{c.box.min - vec3(2 * margin), c.box.max + vec3(2 * margin)};
     for (std::uint32_t k = 0; k < n.count; ++k) {
       std::uint32_t prim = a.prim_indices[n.first + k];
+      if (k > 0) {
+        EXPECT_LT(a.prim_indices[n.first + k - 1], prim) << "a leaf's list must ascend (triangles first)";
+      }
       ASSERT_LT(prim, gpu.prim_count());
       EXPECT_TRUE(gpu.valid_prim(prim));
       EXPECT_TRUE(touches(gpu, prim, wide)) << "prim " << prim << " does not touch its leaf";

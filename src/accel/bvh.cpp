@@ -132,7 +132,10 @@ private:
   void make_leaf(Subtree& st, std::size_t slot, const Aabb& box, std::size_t begin, std::size_t end) const {
     st.nodes[slot] = {box.min, static_cast<std::uint32_t>(st.indices.size()), box.max,
                       static_cast<std::uint32_t>(end - begin)};
+    const auto first = static_cast<std::ptrdiff_t>(st.indices.size());
     for (std::size_t i = begin; i < end; ++i) st.indices.push_back(prims_[i].id);
+    // Ascending, so that a leaf's triangles come before its spheres (leaf.glsl).
+    std::sort(st.indices.begin() + first, st.indices.end());
   }
 
   void build_node(Subtree& st, std::size_t slot, std::size_t begin, std::size_t end, int depth,

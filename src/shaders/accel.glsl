@@ -1,4 +1,7 @@
 // Selects the traversal the kernel is compiled with (OT_ACCEL_NONE / _OCTREE / _BVH).
+#if defined(OT_ACCEL_OCTREE) || defined(OT_ACCEL_BVH)
+#include "leaf.glsl"
+#endif
 #if defined(OT_ACCEL_OCTREE)
 #include "trace_octree.glsl"
 #elif defined(OT_ACCEL_BVH)

@@ -78,17 +78,9 @@ float intersect_sphere(uint i, vec3 o, vec3 d, float tmin, float tmax) {
   return OT_INF;
 }
 
-float intersect_prim(uint prim, vec3 o, vec3 d, float tmin, float tmax, OT_OUT(vec2) uv) {
-  if (prim < params.num_triangles) return intersect_triangle(prim, o, d, tmin, tmax, uv);
-  uv = vec2(0.0f);
-  return intersect_sphere(prim - params.num_triangles, o, d, tmin, tmax);
-}
-
 // Keeps the closer hit; equal distances go to the lower primitive id, so every
 // accelerator picks the same primitive as brute force. Returns whether prim was hit.
-bool consider_prim(uint prim, vec3 o, vec3 d, float tmin, OT_INOUT(Hit) best) {
-  vec2 uv = vec2(0.0f);
-  float t = intersect_prim(prim, o, d, tmin, best.t, uv);
+bool keep_hit(float t, vec2 uv, uint prim, OT_INOUT(Hit) best) {
   if (t == OT_INF) return false;
   if (t < best.t || prim < best.prim) {
     best.t = t;
@@ -96,6 +88,18 @@ bool consider_prim(uint prim, vec3 o, vec3 d, float tmin, OT_INOUT(Hit) best) {
     best.uv = uv;
   }
   return true;
+}
+
+// Triangles and spheres have a test each rather than one that branches per primitive:
+// drivers that run both sides of a branch on SIMD lanes (llvmpipe) would pay for both.
+bool consider_triangle(uint i, vec3 o, vec3 d, float tmin, OT_INOUT(Hit) best) {
+  vec2 uv = vec2(0.0f);
+  float t = intersect_triangle(i, o, d, tmin, best.t, uv);
+  return keep_hit(t, uv, i, best);
+}
+
+bool consider_sphere(uint i, vec3 o, vec3 d, float tmin, OT_INOUT(Hit) best) {
+  return keep_hit(intersect_sphere(i, o, d, tmin, best.t), vec2(0.0f), params.num_triangles + i, best);
 }
 
 // Moves a surface point off the surface along n by a few ulps of its coordinates, so

@@ -37,12 +37,14 @@ struct BruteKernel : SceneKernel {
 struct OctreeKernel : SceneKernel {
   std::span<const OctreeNode> octree_nodes;
   std::span<const uint> prim_indices;
+#include "leaf.glsl"
 #include "trace_octree.glsl"
 };
 
 struct BvhKernel : SceneKernel {
   std::span<const BvhNode> bvh_nodes;
   std::span<const uint> prim_indices;
+#include "leaf.glsl"
 #include "trace_bvh.glsl"
 };
 

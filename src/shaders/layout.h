@@ -93,16 +93,17 @@ struct Light {
   float cdf;
 };
 
-// Octree node: a leaf holds count primitives from prim_indices[first]; an interior node
-// has count = OT_OCTREE_INTERIOR | mask, its 8 children at nodes[first .. first + 7], child
-// i covering the octant (i & 4 ? upper x : lower x, i & 2 ? y, i & 1 ? z), and bit i of
-// mask set unless child i is an empty leaf.
+// Octree node: a leaf holds count primitives from prim_indices[first], ascending; an
+// interior node has count = OT_OCTREE_INTERIOR | mask, its 8 children at
+// nodes[first .. first + 7] with first = 8 g + 1 (the root is node 0, then groups of 8),
+// child i covering the octant (i & 4 ? upper x : lower x, i & 2 ? y, i & 1 ? z), and bit
+// i of mask set unless child i is an empty leaf.
 struct OctreeNode {
   uint first;
   uint count;
 };
 
-// BVH node: a leaf holds count primitives from prim_indices[first]; an interior node has
+// BVH node: a leaf holds count primitives from prim_indices[first], ascending; an interior node has
 // count == OT_BVH_INTERIOR and its children at nodes[first] and nodes[first + 1].
 struct BvhNode {
   vec3 bmin;

@@ -1,17 +1,17 @@
-// Brute force: every ray against every primitive. Provides the two entry points every
-// accelerator provides, trace_closest and trace_any.
+// Brute force: every ray against every primitive, the triangles and then the spheres.
+// Provides the two entry points every accelerator provides, trace_closest and trace_any.
 
 // llvmpipe counts loop iterations against a budget of 65535 per invocation (see
 // intersect.glsl). Scenes small enough for it use the plain loop; bigger ones
-// (OT_BRUTE_UNROLL, set by the host) test 32 primitives per iteration, unrolled by hand,
+// (OT_BRUTE_UNROLL, set by the host) test 32 triangles per iteration, unrolled by hand,
 // so that a 100k-triangle scene costs ~3k of the budget per ray rather than 100k.
 #define OT_BRUTE_STEP(k) \
-  if (consider_prim(base + (k), o, d, tmin, best) && any_hit) return best;
+  if (consider_triangle(base + (k), o, d, tmin, best) && any_hit) return best;
 #define OT_BRUTE_STEP4(k) OT_BRUTE_STEP(k) OT_BRUTE_STEP(k + 1u) OT_BRUTE_STEP(k + 2u) OT_BRUTE_STEP(k + 3u)
 
 Hit brute_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   Hit best = Hit(tmax, OT_NO_PRIM, vec2(0.0f));
-  uint count = params.num_triangles + params.num_spheres;
+  uint count = params.num_triangles;
   uint base = 0u;
 #if defined(OT_BRUTE_UNROLL)
   uint full = count - count % 32u;
@@ -21,9 +21,13 @@ Hit brute_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   }
 #endif
   for (; base < count; ++base) {
-    if (consider_prim(base, o, d, tmin, best) && any_hit) return best;
+    if (consider_triangle(base, o, d, tmin, best) && any_hit) return best;
   }
-  if (base < count) ot_loop_truncated = 1u;
+  uint s = 0u;
+  for (; s < params.num_spheres; ++s) {
+    if (consider_sphere(s, o, d, tmin, best) && any_hit) return best;
+  }
+  if (base < count || s < params.num_spheres) ot_loop_truncated = 1u;
   return best;
 }
 

@@ -5,7 +5,6 @@
 
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_NODES) readonly buffer BvhNodeBuffer { BvhNode bvh_nodes[]; };
-layout(std430, binding = OT_BINDING_INDICES) readonly buffer PrimIndexBuffer { uint prim_indices[]; };
 #endif
 
 #define OT_BVH_STACK 64
@@ -54,11 +53,7 @@ Hit bvh_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
           continue;
         }
       } else {
-        uint k = 0u;
-        for (; k < n.count; ++k) {
-          if (consider_prim(prim_indices[n.first + k], o, d, tmin, best) && any_hit) return best;
-        }
-        if (k < n.count) ot_loop_truncated = 1u;
+        if (leaf_hits(n.first, n.count, o, d, tmin, any_hit, best)) return best;
       }
     }
     if (sp == 0) {

@@ -8,28 +8,20 @@
 
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_NODES) readonly buffer OctreeNodeBuffer { OctreeNode octree_nodes[]; };
-layout(std430, binding = OT_BINDING_INDICES) readonly buffer PrimIndexBuffer { uint prim_indices[]; };
 #endif
 
 #ifndef OT_OCTREE_STACK
 #define OT_OCTREE_STACK 24
 #endif
 
-// Entry child (the paper's first_node): the entry plane is the one with the largest t0;
-// a mid-plane crossed before that entry puts the child on its upper side.
-uint octree_first_node(vec3 t0, vec3 tm) {
-  uint answer = 0u;
-  if (t0.x > t0.y && t0.x > t0.z) {  // enters through a YZ plane
-    if (tm.y < t0.x) answer |= 2u;
-    if (tm.z < t0.x) answer |= 1u;
-  } else if (t0.y > t0.z) {  // through an XZ plane
-    if (tm.x < t0.y) answer |= 4u;
-    if (tm.z < t0.y) answer |= 1u;
-  } else {  // through an XY plane
-    if (tm.x < t0.z) answer |= 4u;
-    if (tm.y < t0.z) answer |= 2u;
-  }
-  return answer;
+// Entry child (the paper's first_node): the ray enters a node at t_enter, the larger of
+// its entry plane's t0 and tmin; a mid-plane crossed before that puts the child on its
+// upper side. (The paper's table compares the two other axes' tm with the entry plane's
+// t0; the entry axis's own tm is never below it, so comparing all three is the same.)
+// Starting at tmin rather than t0 skips the children a ray that begins inside the node
+// has already left.
+uint octree_first_node(vec3 tm, float t_enter) {
+  return (tm.x < t_enter ? 4u : 0u) | (tm.y < t_enter ? 2u : 0u) | (tm.z < t_enter ? 1u : 0u);
 }
 
 // Next child (the paper's new_node): leave child c through the plane of its smallest
@@ -61,6 +53,16 @@ vec3 octree_plane_t(vec3 root_t0, vec3 root_dt, uvec3 cell, float scale) {
   return root_t0 + root_dt * (vec3(cell) * scale);
 }
 
+// The traversal proper. The node being walked is (group, depth, cell, c): its children
+// are nodes[8 group + 1 ..] (children come in aligned groups of 8 after the root), it lies
+// at depth `depth` and mirrored integer position `cell`, and c is the next child the ray
+// visits in it. The stack keeps the walked nodes above it that still have children ahead
+// (one 32-bit word each: group, depth and next child); a node whose last child is being
+// entered is not kept, so every pop resumes a node with work left.
+//
+// Each step visits one child: shading drivers that run SIMD lanes in lock step (and
+// llvmpipe, which executes both sides of every branch) pay for the whole loop body per
+// step, so the body has one node load, one push and one pop, and no step only pops.
 Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   Hit best = Hit(tmax, OT_NO_PRIM, vec2(0.0f));
   vec3 bmin = params.accel_min;
@@ -82,70 +84,76 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
 
   OctreeNode root = octree_nodes[0];
   if (root.count < OT_OCTREE_INTERIOR) {
-    uint k = 0u;
-    for (; k < root.count; ++k) {
-      if (consider_prim(prim_indices[root.first + k], o, d, tmin, best) && any_hit) return best;
-    }
-    if (k < root.count) ot_loop_truncated = 1u;
+    leaf_hits(root.first, root.count, o, d, tmin, any_hit, best);
     return best;
   }
-  // stack[level] = index of the node's first child * 16 + the next child to visit (8: none left);
-  // `cell` is the mirrored integer position of the node on top, at `level`.
   uint stack[OT_OCTREE_STACK];
-  stack[0] = (root.first << 4u) | octree_first_node(t0, octree_plane_t(t0, dt, uvec3(1u), 0.5f));
-  int level = 0;
+  int sp = -1;
+  uint group = root.first >> 3u;
+  uint depth = 0u;
   uvec3 cell = uvec3(0u);
+  uint c = octree_first_node(octree_plane_t(t0, dt, uvec3(1u), 0.5f), max(max3(t0), tmin));
+  bool walking = true;
   // "While-while" (Aila and Laine 2009): walk nodes until a leaf with primitives, then
   // test them, so that neighbouring rays of a SIMD group do the same kind of work.
-  while (level >= 0) {
+  while (walking) {
     uint leaf_first = 0u;
     uint leaf_count = 0u;
     float leaf_exit = 0.0f;
-    while (level >= 0) {
-      uint entry = stack[level];
-      uint c = entry & 15u;
-      if (c >= 8u) {
-        --level;
-        cell = cell >> 1u;
-        continue;
-      }
-      float child_scale = uintBitsToFloat(uint(126 - level) << 23u);  // 2^-(level + 1)
+    while (walking) {
+      float child_scale = uintBitsToFloat((126u - depth) << 23u);  // 2^-(depth + 1)
       uvec3 child_cell = 2u * cell + uvec3((c >> 2u) & 1u, (c >> 1u) & 1u, c & 1u);
       vec3 ct0 = octree_plane_t(t0, dt, child_cell, child_scale);
       vec3 ct1 = octree_plane_t(t0, dt, child_cell + uvec3(1u), child_scale);
-      stack[level] = (entry & ~15u) | octree_next_node(c, ct1);
       float enter = max3(ct0);
       float leave = min3(ct1);
       if (enter > best.t * OT_T_SLACK) return best;  // front to back: everything left is farther
-      if (leave < tmin) continue;
-      uint index = (entry >> 4u) + (c ^ a);
-      OctreeNode node = octree_nodes[index];
-      if (node.count == 0u) continue;
-      if (node.count >= OT_OCTREE_INTERIOR) {
-        if (level + 1 < OT_OCTREE_STACK) {
-          vec3 ctm = octree_plane_t(t0, dt, 2u * child_cell + uvec3(1u), 0.5f * child_scale);
-          ++level;
-          stack[level] = (node.first << 4u) | octree_first_node(ct0, ctm);
-          cell = child_cell;
+      uint next = octree_next_node(c, ct1);
+      OctreeNode node = octree_nodes[8u * group + 1u + (c ^ a)];
+      if (node.count >= OT_OCTREE_INTERIOR) {  // descend, keeping this node if it has more
+        if (next < 8u) {
+          if (sp + 1 >= OT_OCTREE_STACK) {  // cannot happen: the host sizes the stack to the tree
+            ot_loop_truncated = 1u;
+            return best;
+          }
+          ++sp;
+          stack[sp] = (group << 8u) | (depth << 3u) | next;
         }
+        vec3 ctm = octree_plane_t(t0, dt, 2u * child_cell + uvec3(1u), 0.5f * child_scale);
+        group = node.first >> 3u;
+        depth += 1u;
+        cell = child_cell;
+        c = octree_first_node(ctm, max(enter, tmin));
         continue;
       }
-      leaf_first = node.first;
-      leaf_count = node.count;
-      leaf_exit = leave;
-      break;
+      c = next;
+      if (next >= 8u) {  // this node is done: resume the nearest kept one, or finish
+        if (sp < 0) {
+          walking = false;
+        } else {
+          uint entry = stack[sp];
+          --sp;
+          uint kept_depth = (entry >> 3u) & 31u;
+          cell = cell >> (depth - kept_depth);
+          depth = kept_depth;
+          group = entry >> 8u;
+          c = entry & 7u;
+        }
+      }
+      if (node.count > 0u && leave >= tmin) {
+        leaf_first = node.first;
+        leaf_count = node.count;
+        leaf_exit = leave;
+        break;
+      }
     }
     if (leaf_count == 0u) break;
-    uint k = 0u;
-    for (; k < leaf_count; ++k) {
-      if (consider_prim(prim_indices[leaf_first + k], o, d, tmin, best) && any_hit) return best;
-    }
-    if (k < leaf_count) ot_loop_truncated = 1u;
+    if (leaf_hits(leaf_first, leaf_count, o, d, tmin, any_hit, best)) return best;
     // A hit inside this leaf's interval is final; one beyond it only shortens the ray.
     if (best.t * OT_T_SLACK <= leaf_exit) return best;
   }
-  // Finishing empties the stack (level < 0); a loop cut short leaves it.
-  if (level >= 0) ot_loop_truncated = 1u;
+  // Finishing clears `walking`; a loop cut short leaves it set.
+  if (walking) ot_loop_truncated = 1u;
   return best;
 }
 

@@ -101,7 +101,7 @@ gpu::HitRecord BruteReference::closest(const gpu::RayQuery& r) const {
   k.params.num_spheres = static_cast<std::uint32_t>(scene_.spheres.size());
   glsl::SceneKernel::Hit hit{best.t, best.prim, vec2(best.u, best.v)};
   for (std::uint32_t s = 0; s < scene_.spheres.size(); ++s) {
-    k.consider_prim(k.params.num_triangles + s, r.origin, r.dir, r.tmin, hit);
+    k.consider_sphere(s, r.origin, r.dir, r.tmin, hit);
   }
   return {hit.t, hit.prim, hit.uv.x, hit.uv.y};
 }

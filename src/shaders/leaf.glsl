@@ -1,0 +1,26 @@
+// Tests the primitives of one leaf, prim_indices[first .. first + count): first its
+// triangles, then its spheres. The builds keep every leaf's list ascending, and sphere ids
+// follow triangle ids, so the triangles come first. Two loops rather than one test that
+// branches per primitive: SIMD drivers that run both sides of a branch (llvmpipe) then
+// pay for sphere tests only in leaves that hold spheres. Returns true when any_hit is set
+// and something was hit: the caller stops there. Included by accel.glsl for the octree
+// and the BVH, whose leaves index prim_indices.
+
+#ifndef __cplusplus
+layout(std430, binding = OT_BINDING_INDICES) readonly buffer PrimIndexBuffer { uint prim_indices[]; };
+#endif
+
+bool leaf_hits(uint first, uint count, vec3 o, vec3 d, float tmin, bool any_hit, OT_INOUT(Hit) best) {
+  uint end = first + count;
+  uint k = first;
+  for (; k < end; ++k) {
+    uint prim = prim_indices[k];
+    if (prim >= params.num_triangles) break;
+    if (consider_triangle(prim, o, d, tmin, best) && any_hit) return true;
+  }
+  for (; k < end; ++k) {
+    if (consider_sphere(prim_indices[k] - params.num_triangles, o, d, tmin, best) && any_hit) return true;
+  }
+  if (k < end) ot_loop_truncated = 1u;
+  return false;
+}
