@@ -36,19 +36,13 @@ uint octree_next_node(uint c, vec3 t1) {
   return (c & axis_bit) != 0u ? 8u : (c | axis_bit);
 }
 
-// Per axis, the lower parameter for children on the lower side, the upper one otherwise.
-vec3 octree_select(vec3 lower, vec3 upper, uint c) {
-  return vec3((c & 4u) != 0u ? upper.x : lower.x, (c & 2u) != 0u ? upper.y : lower.y,
-              (c & 1u) != 0u ? upper.z : lower.z);
-}
-
 float max3(vec3 v) { return max(v.x, max(v.y, v.z)); }
 float min3(vec3 v) { return min(v.x, min(v.y, v.z)); }
 
 // Plane parameters of the planes at fraction f of the root (per axis): t = t0 + (t1 - t0) f.
 // Revelles' midpoint recursion gives the same values; computing them from the cell's
 // integer coordinates (f = i / 2^level, exact) gives each plane one value wherever it is
-// met, and lets the stack hold only a node index and the next child per level.
+// met, and lets a stack word hold only a child group, a depth and the next child.
 vec3 octree_plane_t(vec3 root_t0, vec3 root_dt, uvec3 cell, float scale) {
   return root_t0 + root_dt * (vec3(cell) * scale);
 }
@@ -60,9 +54,9 @@ vec3 octree_plane_t(vec3 root_t0, vec3 root_dt, uvec3 cell, float scale) {
 // (one 32-bit word each: group, depth and next child); a node whose last child is being
 // entered is not kept, so every pop resumes a node with work left.
 //
-// Each step visits one child: shading drivers that run SIMD lanes in lock step (and
-// llvmpipe, which executes both sides of every branch) pay for the whole loop body per
-// step, so the body has one node load, one push and one pop, and no step only pops.
+// Each step visits one child: drivers that run SIMD lanes in lock step (llvmpipe even
+// executes both sides of every branch) pay for the whole loop body per step, so the body
+// has one node load, one push and one pop, and no step only pops.
 Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   Hit best = Hit(tmax, OT_NO_PRIM, vec2(0.0f));
   vec3 bmin = params.accel_min;
