@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/sanitizer.h"
 #include "scene/mesh.h"
 #include "support/test_scenes.h"
 
@@ -92,9 +93,7 @@ TEST(LoadMesh, BadFilesAreOneLineErrors) {
 // importer's process has an address-space budget, so the file fails fast and small.
 // (Not under AddressSanitizer, whose shadow memory rules out such a limit.)
 TEST(LoadMesh, ImporterMemoryIsBounded) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "no address-space budget under AddressSanitizer";
-#endif
+  if (kAddressSanitizer) GTEST_SKIP() << "no address-space budget under AddressSanitizer";
   const std::string file = std::string(OCTRACE_TEST_DATA_DIR) + "/bad/chunk_claims_gigabytes.glb";
   EXPECT_THROW(load_mesh(file), Error);
   struct rusage usage {};

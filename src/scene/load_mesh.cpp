@@ -34,6 +34,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "core/sanitizer.h"
 #include "scene/mesh.h"
 
 namespace ot {
@@ -407,22 +408,6 @@ void write_all(int fd, const std::string& bytes) {
   }
 }
 
-// Runs `load` in a child process; returns its mesh or throws its error, or an error of
-// our own if it crashed or ran past the time limit.
-// Whether this build runs under AddressSanitizer, whose shadow memory an address-space
-// limit would cut off.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAddressSanitizer = true;
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-
 // The importer believes the size fields of malformed files: a 1 KB GLB made it reserve
 // 2.2 GB and spend 13 s before it failed. So the child may grow its address space by a
 // budget that follows the file's size (2 GiB, plus 128 bytes per byte of file, 512 for
@@ -441,6 +426,8 @@ void limit_address_space(std::uintmax_t file_bytes, bool gzipped) {
   ::setrlimit(RLIMIT_AS, &limit);
 }
 
+// Runs `load` in a child process (after `child_setup`); returns its mesh or throws its
+// error, or an error of our own if it crashed or ran past the time limit.
 Mesh load_isolated(const std::string& name, double limit_seconds, const std::function<void()>& child_setup,
                    const std::function<Mesh()>& load) {
   int fds[2];
