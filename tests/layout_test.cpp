@@ -95,6 +95,28 @@ std::string probe_source() {
   return src;
 }
 
+// Compiles and links a probe compute shader; 0 (and a test failure) if the driver refuses it.
+GLuint link_probe(const std::string& src) {
+  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+  const char* text = src.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  char log[4096] = {};
+  glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+  EXPECT_TRUE(ok) << log;
+  GLuint program = glCreateProgram();
+  glAttachShader(program, shader);
+  glLinkProgram(program);
+  glDeleteShader(shader);
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  EXPECT_TRUE(ok);
+  if (ok) return program;
+  glDeleteProgram(program);
+  return 0;
+}
+
 TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
   test::gl();
   // Touch every member of every struct so that the driver keeps them all.
@@ -113,20 +135,8 @@ TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
     for (std::size_t p = src.find(from); p != std::string::npos; p = src.find(from, p + to.size()))
       src.replace(p, from.size(), to);
   }
-  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
-  const char* text = src.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  char log[4096] = {};
-  glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-  ASSERT_TRUE(ok) << log;
-  GLuint program = glCreateProgram();
-  glAttachShader(program, shader);
-  glLinkProgram(program);
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  ASSERT_TRUE(ok);
+  GLuint program = link_probe(src);
+  ASSERT_NE(program, 0u);
 
   GLint count = 0;
   glGetProgramInterfaceiv(program, GL_BUFFER_VARIABLE, GL_ACTIVE_RESOURCES, &count);
@@ -150,7 +160,42 @@ TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
   }
   for (const auto& [name, m] : kCpp) EXPECT_TRUE(seen[name]) << name << " was not reported by the driver";
   glDeleteProgram(program);
-  glDeleteShader(shader);
+}
+
+// FrameParams is read as a uniform block (std140, buffers.glsl): its offsets there must be
+// the C++ ones too, and the block exactly sizeof(FrameParams).
+TEST(Layout, FrameParamsUniformBlockMatches) {
+  test::gl();
+  std::string src = "#version 430\nlayout(local_size_x = 1) in;\n" + std::string(gpu::shader_text("layout.h")) +
+                    "layout(std140, binding = 0) uniform ParamBlock { FrameParams u; };\n"
+                    "layout(std430, binding = 0) buffer Out { uint sink[]; };\nvoid main() {\n";
+  std::vector<std::string> members;
+  for (const auto& [name, m] : kCpp) {
+    if (name.rfind("FrameParams.", 0) != 0) continue;
+    members.push_back(name.substr(12));
+    bool is_vec3 = m.struct_size > 0 && (members.back().rfind("cam_", 0) == 0 || members.back() == "background" ||
+                                         members.back().rfind("accel_", 0) == 0);
+    src += "  sink[" + std::to_string(members.size()) + "] = floatBitsToUint(float(u." + members.back() +
+           (is_vec3 ? ".x" : "") + "));\n";
+  }
+  src += "}\n";
+  GLuint program = link_probe(src);
+  ASSERT_NE(program, 0u);
+  for (const std::string& m : members) {
+    std::string name = "u." + m;
+    GLuint index = glGetProgramResourceIndex(program, GL_UNIFORM, name.c_str());
+    ASSERT_NE(index, GL_INVALID_INDEX) << name;
+    const GLenum prop = GL_OFFSET;
+    GLint offset = -1;
+    glGetProgramResourceiv(program, GL_UNIFORM, index, 1, &prop, 1, nullptr, &offset);
+    EXPECT_EQ(static_cast<std::size_t>(offset), kCpp.at("FrameParams." + m).offset) << name;
+  }
+  const GLenum size_prop = GL_BUFFER_DATA_SIZE;
+  GLint size = 0;
+  glGetProgramResourceiv(program, GL_UNIFORM_BLOCK, glGetProgramResourceIndex(program, GL_UNIFORM_BLOCK, "ParamBlock"),
+                         1, &size_prop, 1, nullptr, &size);
+  EXPECT_EQ(static_cast<std::size_t>(size), sizeof(gpu::FrameParams));
+  glDeleteProgram(program);
 }
 
 }  // namespace

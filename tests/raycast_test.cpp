@@ -2,6 +2,8 @@
 // for a large sample of random and special rays per mesh: same primitive, same t to 1e-6.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "accel/ray_sets.h"
 #include "core/error.h"
 #include "gpu_fixture.h"
@@ -92,6 +94,36 @@ TEST(Raycast, LoopsCutShortByTheDriverAreReported) {
   } else {
     EXPECT_EQ(r.truncated, 0u);
     EXPECT_EQ(r.hits[0].prim, 0u);
+  }
+}
+
+// Texel fetches and storage-buffer reads of the same data give the same answers, bit for
+// bit; a driver whose buffer textures are too small for the scene gets storage reads.
+TEST(Raycast, TexelFetchesAndStorageReadsAgree) {
+  GpuScene gpu = build_gpu_scene(test::mesh_scene("deer/deer_1508.obj"));
+  Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {}), none = build_accel(AccelKind::None, gpu);
+  std::vector<gpu::RayQuery> rays = test::random_rays(octree.bounds, 10000, 31);
+  std::vector<gpu::RayQuery> special = test::special_rays(gpu, octree, 10000, 32);
+  rays.insert(rays.end(), special.begin(), special.end());
+  std::vector<gpu::HitRecord> expected = test::BruteReference(gpu).closest_all(rays);
+  gpu::GlInfo small = test::gl().info();
+  small.max_texture_buffer_texels = static_cast<std::int64_t>(3 * gpu.triangles.size() - 1);
+  for (const Accel* a : {&octree, &bvh, &none}) {
+    RayCaster texel(test::gl().info(), gpu, *a, true), storage(test::gl().info(), gpu, *a, false),
+        too_small(small, gpu, *a, true);
+    EXPECT_TRUE(texel.texel_fetch());
+    EXPECT_FALSE(storage.texel_fetch());
+    EXPECT_FALSE(too_small.texel_fetch());
+    std::vector<gpu::HitRecord> by_texel = texel.cast(rays, false).hits;
+    EXPECT_EQ(test::compare_hits(rays, expected, by_texel, 1e-6), "") << accel_name(a->kind);
+    for (RayCaster* other : {&storage, &too_small}) {
+      std::vector<gpu::HitRecord> hits = other->cast(rays, false).hits;
+      ASSERT_EQ(hits.size(), by_texel.size());
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < hits.size(); ++i)
+        differ += std::memcmp(&hits[i], &by_texel[i], sizeof(gpu::HitRecord)) != 0;
+      EXPECT_EQ(differ, 0u) << accel_name(a->kind);
+    }
   }
 }
 

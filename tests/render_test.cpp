@@ -174,6 +174,27 @@ TEST(Render, AcceleratorsRenderTheSameImage) {
   EXPECT_EQ(none.pixels, bvh.pixels);
 }
 
+// The kernels read the traversal's data through buffer textures or storage buffers
+// (SceneBuffers); the two are the same bytes, so every accelerator's picture is the same bit for bit.
+TEST(Render, TexelFetchesAndStorageReadsRenderTheSameImage) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  s.render.width = s.render.height = 24;
+  for (AccelKind kind : {AccelKind::None, AccelKind::Octree, AccelKind::Bvh}) {
+    std::vector<vec4> accum[2];
+    for (bool texel_fetch : {true, false}) {
+      RendererOptions options;
+      options.accel = kind;
+      options.texel_fetch = texel_fetch;
+      Renderer r(test::gl().info(), s, options);
+      EXPECT_EQ(r.texel_fetch(), texel_fetch) << accel_name(kind);
+      for (int i = 0; i < 2; ++i) r.render_pass();
+      accum[texel_fetch] = r.accumulation();
+    }
+    ASSERT_EQ(accum[0].size(), 24u * 24u);
+    EXPECT_EQ(accum[0], accum[1]) << accel_name(kind);
+  }
+}
+
 TEST(Render, CountersCountEveryRay) {
   RenderCounters c;
   Scene zero = furnace_box(0.5, 1.0, 0, 16);

@@ -26,13 +26,18 @@ std::function<int()> add_shaders_command(CLI::App& c) {
         {"octree", {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}}},
         {"bvh", {{"OT_ACCEL_BVH", "1"}}},
     };
+    // Each with storage-buffer reads and with texel fetches (SceneBuffers picks one).
     for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
-      for (const auto& [accel, defines] : accels) {
-        std::string stem = std::filesystem::path(program).stem().string();
-        std::filesystem::path out = std::filesystem::path(*dir) / fmt::format("{}_{}.comp", stem, accel);
-        std::ofstream(out) << gpu::expand_shader(program, defines).text;
-        if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
-        std::printf("%s\n", out.c_str());
+      for (const auto& [accel, accel_defines] : accels) {
+        for (const char* reads : {"storage", "texel"}) {
+          gpu::Defines defines = accel_defines;
+          if (reads == std::string_view("texel")) defines.emplace_back("OT_TEXEL_FETCH", "1");
+          std::string stem = std::filesystem::path(program).stem().string();
+          std::filesystem::path out = std::filesystem::path(*dir) / fmt::format("{}_{}_{}.comp", stem, accel, reads);
+          std::ofstream(out) << gpu::expand_shader(program, defines).text;
+          if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
+          std::printf("%s\n", out.c_str());
+        }
       }
     }
     // The viewer's display pass: one variant per stage.

@@ -65,4 +65,41 @@ void Buffer::clear() {
   glClearNamedBufferData(id_, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
 }
 
+namespace {
+
+std::size_t texel_bytes(GLenum format) {
+  switch (format) {
+    case GL_R32UI:
+      return 4;
+    case GL_RG32UI:
+      return 8;
+    case GL_RGBA32UI:
+      return 16;
+    default:
+      throw Error(fmt::format("unsupported buffer-texture format 0x{:x}", format));
+  }
+}
+
+}  // namespace
+
+TexelView::TexelView(const Buffer& buffer, GLenum format) : texels_(buffer.bytes() / texel_bytes(format)) {
+  glCreateTextures(GL_TEXTURE_BUFFER, 1, &id_);
+  glTextureBuffer(id_, format, buffer.id());
+}
+
+TexelView::~TexelView() {
+  if (id_) glDeleteTextures(1, &id_);
+}
+
+TexelView::TexelView(TexelView&& other) noexcept : id_(other.id_), texels_(other.texels_) {
+  other.id_ = 0;
+  other.texels_ = 0;
+}
+
+TexelView& TexelView::operator=(TexelView&& other) noexcept {
+  std::swap(id_, other.id_);
+  std::swap(texels_, other.texels_);
+  return *this;
+}
+
 }  // namespace ot::gpu

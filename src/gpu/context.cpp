@@ -100,6 +100,9 @@ GlInfo query_gl_info() {
   GLint64 max_ssbo = 0;
   glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_ssbo);
   info.max_ssbo_bytes = max_ssbo;
+  GLint64 max_texels = 0;
+  glGetInteger64v(GL_MAX_TEXTURE_BUFFER_SIZE, &max_texels);
+  info.max_texture_buffer_texels = max_texels;
   info.nvx_memory_info = epoxy_has_gl_extension("GL_NVX_gpu_memory_info");
   info.ati_meminfo = epoxy_has_gl_extension("GL_ATI_meminfo");
   return info;

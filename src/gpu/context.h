@@ -15,9 +15,10 @@ struct GlInfo {
   std::string version;
   int major = 0;
   int minor = 0;
-  std::int64_t max_ssbo_bytes = 0;  // GL_MAX_SHADER_STORAGE_BLOCK_SIZE
-  bool nvx_memory_info = false;     // GL_NVX_gpu_memory_info
-  bool ati_meminfo = false;         // GL_ATI_meminfo
+  std::int64_t max_ssbo_bytes = 0;             // GL_MAX_SHADER_STORAGE_BLOCK_SIZE
+  std::int64_t max_texture_buffer_texels = 0;  // GL_MAX_TEXTURE_BUFFER_SIZE
+  bool nvx_memory_info = false;                // GL_NVX_gpu_memory_info
+  bool ati_meminfo = false;                    // GL_ATI_meminfo
 };
 
 // Reads GlInfo from the current context; throws ot::Error below OpenGL 4.3.

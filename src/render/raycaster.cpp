@@ -6,7 +6,8 @@
 
 namespace ot {
 
-RayCaster::RayCaster(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& accel) : buffers_(gl) {
+RayCaster::RayCaster(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& accel, bool texel_fetch)
+    : buffers_(gl, texel_fetch) {
   buffers_.upload_geometry(scene);
   buffers_.upload_accel(accel);
   gpu::FrameParams p{};

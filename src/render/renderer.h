@@ -27,7 +27,8 @@ void check_loops_finished(std::uint64_t truncated, const gpu::GlInfo& gl, const 
 struct RendererOptions {
   AccelKind accel = AccelKind::Octree;
   AccelParams accel_params;
-  int tile = 256;  // tile edge in pixels
+  int tile = 256;           // tile edge in pixels
+  bool texel_fetch = true;  // false: the kernels read storage buffers only (see SceneBuffers)
 };
 
 class Renderer {
@@ -76,6 +77,7 @@ public:
   const GpuScene& gpu_scene() const { return gpu_scene_; }
   std::uint64_t gpu_bytes() const { return buffers_.bytes() + accum_.bytes() + counters_.bytes(); }
   const gpu::Buffer& accum_buffer() const { return accum_; }
+  bool texel_fetch() const { return buffers_.texel_fetch(); }
 
 private:
   void update_params();

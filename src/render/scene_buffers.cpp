@@ -19,6 +19,7 @@ void SceneBuffers::upload_geometry(const GpuScene& scene) {
   lights_ = gpu::Buffer("light", scene.lights, gl_);
   if ((scene.prim_count() > kBruteUnrollFrom) != (prims_ > kBruteUnrollFrom)) programs_.clear();
   prims_ = scene.prim_count();
+  make_texel_views();
   gpu::check_gl("scene upload");
 }
 
@@ -34,7 +35,20 @@ void SceneBuffers::upload_accel(const Accel& accel) {
   if (accel.kind != accel_ || stack != stack_) programs_.clear();
   accel_ = accel.kind;
   stack_ = std::max<std::uint32_t>(stack, 2);
+  make_texel_views();
   gpu::check_gl("accelerator upload");
+}
+
+// Views of the current buffers (octree nodes are 2 words, BVH nodes 8), and whether the
+// kernels read through them: only where no view would be clamped by the driver's limit.
+void SceneBuffers::make_texel_views() {
+  triangle_texels_ = gpu::TexelView(triangles_, GL_RGBA32UI);
+  index_texels_ = gpu::TexelView(indices_, GL_R32UI);
+  node_texels_ = gpu::TexelView(nodes_, accel_ == AccelKind::Bvh ? GL_RGBA32UI : GL_RG32UI);
+  auto fits = [&](const gpu::TexelView& v) { return v.texels() <= std::uint64_t(gl_.max_texture_buffer_texels); };
+  bool texel_fetch = allow_texel_fetch_ && fits(triangle_texels_) && fits(index_texels_) && fits(node_texels_);
+  if (texel_fetch != texel_fetch_) programs_.clear();
+  texel_fetch_ = texel_fetch;
 }
 
 void SceneBuffers::upload_params(const gpu::FrameParams& params) {
@@ -45,7 +59,7 @@ void SceneBuffers::upload_params(const gpu::FrameParams& params) {
 }
 
 void SceneBuffers::bind() const {
-  params_.bind(OT_BINDING_PARAMS);
+  params_.bind_uniform(OT_BINDING_PARAMS);
   triangles_.bind(OT_BINDING_TRIANGLES);
   normals_.bind(OT_BINDING_NORMALS);
   spheres_.bind(OT_BINDING_SPHERES);
@@ -53,12 +67,18 @@ void SceneBuffers::bind() const {
   lights_.bind(OT_BINDING_LIGHTS);
   nodes_.bind(OT_BINDING_NODES);
   indices_.bind(OT_BINDING_INDICES);
+  if (texel_fetch_) {
+    triangle_texels_.bind(OT_UNIT_TRIANGLES);
+    index_texels_.bind(OT_UNIT_INDICES);
+    node_texels_.bind(OT_UNIT_NODES);
+  }
 }
 
 const gpu::Program& SceneBuffers::program(const std::string& file) {
   auto it = programs_.find(file);
   if (it != programs_.end()) return it->second;
   gpu::Defines defines;
+  if (texel_fetch_) defines.emplace_back("OT_TEXEL_FETCH", "1");
   if (accel_ == AccelKind::Octree) {
     defines.emplace_back("OT_ACCEL_OCTREE", "1");
     defines.emplace_back("OT_OCTREE_STACK", std::to_string(stack_));

@@ -1,7 +1,10 @@
 // SceneBuffers: the scene and its accelerator on the GPU (one storage buffer per array of
 // GpuScene and Accel, plus the parameters), bound at the binding points of layout.h, and
 // the compute programs compiled for that accelerator. Shared by the path tracer and the
-// ray caster.
+// ray caster. The traversal's data (triangles, primitive indices, nodes) is also shown as
+// buffer textures, read by texel fetches (OT_TEXEL_FETCH, intersect.glsl) wherever every
+// view fits the driver's GL_MAX_TEXTURE_BUFFER_SIZE; otherwise, or when texel fetches are
+// switched off, the kernels read the storage buffers. Both give the same answers.
 #pragma once
 #include <map>
 #include <memory>
@@ -16,7 +19,8 @@ namespace ot {
 
 class SceneBuffers {
 public:
-  explicit SceneBuffers(const gpu::GlInfo& gl) : gl_(gl) {}
+  explicit SceneBuffers(const gpu::GlInfo& gl, bool allow_texel_fetch = true)
+      : gl_(gl), allow_texel_fetch_(allow_texel_fetch) {}
 
   void upload_geometry(const GpuScene& scene);
   void upload_accel(const Accel& accel);
@@ -25,12 +29,18 @@ public:
   // The program for `file` compiled for the current accelerator (cached).
   const gpu::Program& program(const std::string& file);
 
-  std::uint64_t bytes() const;  // every buffer uploaded
+  std::uint64_t bytes() const;                       // every buffer uploaded
+  bool texel_fetch() const { return texel_fetch_; }  // the kernels read by texel fetches
   const gpu::GlInfo& gl() const { return gl_; }
 
 private:
+  void make_texel_views();
+
   const gpu::GlInfo& gl_;
+  bool allow_texel_fetch_;
+  bool texel_fetch_ = false;
   gpu::Buffer params_, triangles_, normals_, spheres_, materials_, lights_, nodes_, indices_;
+  gpu::TexelView triangle_texels_, index_texels_, node_texels_;
   AccelKind accel_ = AccelKind::None;
   std::uint32_t stack_ = 2;
   std::uint32_t prims_ = 0;

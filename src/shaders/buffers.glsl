@@ -1,6 +1,7 @@
-// Storage buffers of the scene, common to every kernel (GLSL only; the C++ mirrors hold
-// members of the same names).
-layout(std430, binding = OT_BINDING_PARAMS) readonly buffer ParamBuffer { FrameParams params; };
+// Buffers of the scene, common to every kernel (GLSL only; the C++ mirrors hold members of
+// the same names). The parameters are a uniform block: every invocation reads the same
+// values, which drivers keep in constant memory (std140 gives FrameParams its std430 offsets).
+layout(std140, binding = OT_BINDING_PARAMS) uniform ParamBlock { FrameParams params; };
 layout(std430, binding = OT_BINDING_TRIANGLES) readonly buffer TriangleBuffer { Triangle triangles[]; };
 layout(std430, binding = OT_BINDING_NORMALS) readonly buffer NormalBuffer { TriangleNormals normals[]; };
 layout(std430, binding = OT_BINDING_SPHERES) readonly buffer SphereBuffer { Sphere spheres[]; };

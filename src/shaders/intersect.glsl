@@ -16,6 +16,29 @@
 // than return wrong hits. Other drivers never cut loops short.
 uint ot_loop_truncated = 0u;
 
+// The triangle data of the intersection test. Drivers may read a storage buffer one lane
+// at a time (Mesa's llvmpipe loads each lane's value in a loop of its own, per component);
+// a buffer texture gives each lane a whole 16-byte texel per fetch. The host binds the same
+// buffers both ways and compiles with OT_TEXEL_FETCH when they fit the texture limits.
+#if defined(OT_TEXEL_FETCH)
+layout(binding = OT_UNIT_TRIANGLES) uniform usamplerBuffer triangle_texels;
+vec3 triangle_vec(uint i, uint k) { return uintBitsToFloat(texelFetch(triangle_texels, int(3u * i + k)).xyz); }
+vec3 triangle_v0(uint i) { return triangle_vec(i, 0u); }
+vec3 triangle_e1(uint i) { return triangle_vec(i, 1u); }
+vec3 triangle_e2(uint i) { return triangle_vec(i, 2u); }
+Triangle triangle_at(uint i) {
+  uvec4 a = texelFetch(triangle_texels, int(3u * i));
+  uvec4 b = texelFetch(triangle_texels, int(3u * i + 1u));
+  uvec4 c = texelFetch(triangle_texels, int(3u * i + 2u));
+  return Triangle(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w, uintBitsToFloat(c.xyz), c.w);
+}
+#else
+vec3 triangle_v0(uint i) { return triangles[i].v0; }
+vec3 triangle_e1(uint i) { return triangles[i].e1; }
+vec3 triangle_e2(uint i) { return triangles[i].e2; }
+Triangle triangle_at(uint i) { return triangles[i]; }
+#endif
+
 struct Hit {
   float t;
   uint prim;  // OT_NO_PRIM when nothing was hit
@@ -33,13 +56,13 @@ float dot3(vec3 a, vec3 b) {
 
 // Moeller-Trumbore. Returns t in (tmin, tmax], or OT_INF.
 float intersect_triangle(uint i, vec3 o, vec3 d, float tmin, float tmax, OT_OUT(vec2) uv) {
-  vec3 e1 = triangles[i].e1;
-  vec3 e2 = triangles[i].e2;
+  vec3 e1 = triangle_e1(i);
+  vec3 e2 = triangle_e2(i);
   OT_PRECISE vec3 p = cross(d, e2);
   OT_PRECISE float det = dot3(e1, p);
   if (det == 0.0f) return OT_INF;
   OT_PRECISE float inv_det = 1.0f / det;
-  OT_PRECISE vec3 s = o - triangles[i].v0;
+  OT_PRECISE vec3 s = o - triangle_v0(i);
   OT_PRECISE float u = dot3(s, p) * inv_det;
   if (u < 0.0f || u > 1.0f) return OT_INF;
   OT_PRECISE vec3 q = cross(s, e1);

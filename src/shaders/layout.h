@@ -16,7 +16,7 @@ using glm::vec4;
 using uint = std::uint32_t;
 #endif
 
-// Shader storage buffer binding points.
+// Shader storage buffer binding points (OT_BINDING_PARAMS: a uniform buffer).
 #define OT_BINDING_PARAMS 0
 #define OT_BINDING_TRIANGLES 1
 #define OT_BINDING_NORMALS 2
@@ -30,6 +30,13 @@ using uint = std::uint32_t;
 #define OT_BINDING_RAYS 10
 #define OT_BINDING_HITS 11
 #define OT_BINDING_IDS 12
+
+// Texture units of the buffer-texture views of the traversal's data (OT_TEXEL_FETCH): the
+// triangle, primitive-index and node buffers, read as 32-bit unsigned texels (RGBA for
+// Triangle and BvhNode, RG for OctreeNode, R for indices).
+#define OT_UNIT_TRIANGLES 8
+#define OT_UNIT_INDICES 9
+#define OT_UNIT_NODES 10
 
 // FrameParams.flags
 #define OT_FLAG_OBJECT_IDS 1u  // pathtrace.comp writes the object each pixel's camera ray hit
@@ -112,7 +119,8 @@ struct BvhNode {
   uint count;
 };
 
-// Everything a dispatch needs besides the geometry; camera axes are pre-scaled so that
+// Everything a dispatch needs besides the geometry (the kernels read it as a std140 uniform
+// block, whose offsets for these members are the std430 ones); camera axes are pre-scaled so that
 // a pixel at NDC (x, y) in [-1, 1] looks along forward + x * right + y * up.
 struct FrameParams {
   vec3 cam_position;

@@ -9,17 +9,24 @@
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_INDICES) readonly buffer PrimIndexBuffer { uint prim_indices[]; };
 #endif
+#if defined(OT_TEXEL_FETCH)  // see triangle_v0 in intersect.glsl
+layout(binding = OT_UNIT_INDICES) uniform usamplerBuffer index_texels;
+uint prim_index(uint k) { return texelFetch(index_texels, int(k)).x; }
+#else
+uint prim_index(uint k) { return prim_indices[k]; }
+#endif
 
 bool leaf_hits(uint first, uint count, vec3 o, vec3 d, float tmin, bool any_hit, OT_INOUT(Hit) best) {
   uint end = first + count;
   uint k = first;
+  uint num_triangles = params.num_triangles;
   for (; k < end; ++k) {
-    uint prim = prim_indices[k];
-    if (prim >= params.num_triangles) break;
+    uint prim = prim_index(k);
+    if (prim >= num_triangles) break;
     if (consider_triangle(prim, o, d, tmin, best) && any_hit) return true;
   }
   for (; k < end; ++k) {
-    if (consider_sphere(prim_indices[k] - params.num_triangles, o, d, tmin, best) && any_hit) return true;
+    if (consider_sphere(prim_index(k) - num_triangles, o, d, tmin, best) && any_hit) return true;
   }
   if (k < end) ot_loop_truncated = 1u;
   return false;

@@ -11,13 +11,13 @@ struct LightSample {
 };
 
 float prim_area(uint prim) {
-  if (prim < params.num_triangles) return 0.5f * length(cross(triangles[prim].e1, triangles[prim].e2));
+  if (prim < params.num_triangles) return 0.5f * length(cross(triangle_e1(prim), triangle_e2(prim)));
   float r = spheres[prim - params.num_triangles].radius;
   return 4.0f * OT_PI * r * r;
 }
 
 uint prim_material(uint prim) {
-  return prim < params.num_triangles ? triangles[prim].material : spheres[prim - params.num_triangles].material;
+  return prim < params.num_triangles ? triangle_at(prim).material : spheres[prim - params.num_triangles].material;
 }
 
 float light_pick_pmf(uint prim) {
@@ -68,7 +68,7 @@ LightSample sample_light(vec3 p, float u_pick, vec2 u) {
   uint prim = lights[light_pick(u_pick)].prim;
   ls.emission = materials[prim_material(prim)].emission;
   if (prim < params.num_triangles) {
-    Triangle tri = triangles[prim];
+    Triangle tri = triangle_at(prim);
     vec2 b = sample_uniform_triangle(u);
     ls.point = tri.v0 + b.x * tri.e1 + b.y * tri.e2;
     ls.normal = normalize(cross(tri.e1, tri.e2));

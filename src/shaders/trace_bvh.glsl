@@ -6,13 +6,24 @@
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_NODES) readonly buffer BvhNodeBuffer { BvhNode bvh_nodes[]; };
 #endif
+#if defined(OT_TEXEL_FETCH)  // see triangle_v0 in intersect.glsl
+layout(binding = OT_UNIT_NODES) uniform usamplerBuffer node_texels;
+BvhNode bvh_node(uint i) {
+  uvec4 lo = texelFetch(node_texels, int(2u * i));
+  uvec4 hi = texelFetch(node_texels, int(2u * i + 1u));
+  return BvhNode(uintBitsToFloat(lo.xyz), lo.w, uintBitsToFloat(hi.xyz), hi.w);
+}
+#else
+BvhNode bvh_node(uint i) { return bvh_nodes[i]; }
+#endif
 
 #define OT_BVH_STACK 64
 
 // Entry distance of the ray into node i, or OT_INF if it misses it within (tmin, tmax].
 float bvh_enter(uint i, vec3 o, vec3 inv_d, float tmin, float tmax) {
-  vec3 t0 = (bvh_nodes[i].bmin - o) * inv_d;
-  vec3 t1 = (bvh_nodes[i].bmax - o) * inv_d;
+  BvhNode n = bvh_node(i);
+  vec3 t0 = (n.bmin - o) * inv_d;
+  vec3 t1 = (n.bmax - o) * inv_d;
   vec3 tn = min(t0, t1);
   vec3 tf = max(t0, t1);
   float enter = max(max(tn.x, tn.y), max(tn.z, tmin));
@@ -35,7 +46,7 @@ Hit bvh_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   bool finished = false;
   while (!finished) {
     if (enter != OT_INF && enter <= best.t * OT_T_SLACK) {
-      BvhNode n = bvh_nodes[node];
+      BvhNode n = bvh_node(node);
       if (n.count == OT_BVH_INTERIOR) {
         float el = bvh_enter(n.first, o, inv_d, tmin, best.t);
         float er = bvh_enter(n.first + 1u, o, inv_d, tmin, best.t);

@@ -9,6 +9,15 @@
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_NODES) readonly buffer OctreeNodeBuffer { OctreeNode octree_nodes[]; };
 #endif
+#if defined(OT_TEXEL_FETCH)  // see triangle_v0 in intersect.glsl
+layout(binding = OT_UNIT_NODES) uniform usamplerBuffer node_texels;
+OctreeNode octree_node(uint i) {
+  uvec2 texel = texelFetch(node_texels, int(i)).xy;
+  return OctreeNode(texel.x, texel.y);
+}
+#else
+OctreeNode octree_node(uint i) { return octree_nodes[i]; }
+#endif
 
 #ifndef OT_OCTREE_STACK
 #define OT_OCTREE_STACK 24
@@ -76,7 +85,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   if (max3(t0) > min3(t1) || min3(t1) < tmin || max3(t0) > tmax * OT_T_SLACK) return best;
   vec3 dt = t1 - t0;
 
-  OctreeNode root = octree_nodes[0];
+  OctreeNode root = octree_node(0u);
   if (root.count < OT_OCTREE_INTERIOR) {
     leaf_hits(root.first, root.count, o, d, tmin, any_hit, best);
     return best;
@@ -103,7 +112,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
       float leave = min3(ct1);
       if (enter > best.t * OT_T_SLACK) return best;  // front to back: everything left is farther
       uint next = octree_next_node(c, ct1);
-      OctreeNode node = octree_nodes[8u * group + 1u + (c ^ a)];
+      OctreeNode node = octree_node(8u * group + 1u + (c ^ a));
       if (node.count >= OT_OCTREE_INTERIOR) {  // descend, keeping this node if it has more
         if (next < 8u) {
           if (sp + 1 >= OT_OCTREE_STACK) {  // cannot happen: the host sizes the stack to the tree
