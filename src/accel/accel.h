@@ -31,8 +31,9 @@ struct AccelStats {
   std::uint32_t skipped_degenerate = 0;
 };
 
-// Defaults chosen by the sweep in BENCHMARKS.md (octrace bench --sweep-octree): leaf 16
-// and depth 12 trace as fast as smaller leaves or deeper trees, and build 3-4x faster.
+// Defaults chosen by the sweeps in BENCHMARKS.md (octrace bench --sweep-octree): leaf 16
+// and depth 12 trace within 2-9 % of smaller leaves or deeper trees, and build 3-4x faster
+// (leaf 8 would put moving the dragon past the viewer's 100 ms).
 struct OctreeParams {
   int leaf_size = 16;  // split a node holding more primitives than this...
   int max_depth = 12;  // ...while it is shallower than this
