@@ -52,8 +52,10 @@ float min3(vec3 v) { return min(v.x, min(v.y, v.z)); }
 // Revelles' midpoint recursion gives the same values; computing them from the cell's
 // integer coordinates (f = i / 2^level, exact) gives each plane one value wherever it is
 // met, and lets a stack word hold only a child group, a depth and the next child.
+// Cells stay below 2^26, so the signed conversion (one instruction on x86, where unsigned
+// ones take several) gives the same floats.
 vec3 octree_plane_t(vec3 root_t0, vec3 root_dt, uvec3 cell, float scale) {
-  return root_t0 + root_dt * (vec3(cell) * scale);
+  return root_t0 + root_dt * (vec3(ivec3(cell)) * scale);
 }
 
 // The traversal proper. The node being walked is (group, depth, cell, c): its children
