@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <map>
+#include <set>
 
 #include "gpu/shader_source.h"
 #include "gpu_fixture.h"
@@ -95,6 +96,15 @@ std::string probe_source() {
   return src;
 }
 
+// A probe's read of one member (expression `object`.`member`) as a uint; vec3 members need a
+// component for float().
+std::string probe_read(const std::string& object, const std::string& member) {
+  static const std::set<std::string> vec3s = {
+      "v0",  "e1",           "e2",          "center",    "albedo", "emission",   "bmin",      "bmax",     "origin",
+      "dir", "cam_position", "cam_forward", "cam_right", "cam_up", "background", "accel_min", "accel_max"};
+  return "floatBitsToUint(float(" + object + "." + member + (vec3s.count(member) ? ".x" : "") + "))";
+}
+
 // Compiles and links a probe compute shader; 0 (and a test failure) if the driver refuses it.
 GLuint link_probe(const std::string& src) {
   GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
@@ -123,18 +133,10 @@ TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
   std::string src = probe_source();
   for (const auto& [name, m] : kCpp) {
     auto dot = name.find('.');
-    src += "  h += floatBitsToUint(float(a_" + name.substr(0, dot) + "[gl_GlobalInvocationID.x]." +
-           name.substr(dot + 1) + "));\n";
+    src +=
+        "  h += " + probe_read("a_" + name.substr(0, dot) + "[gl_GlobalInvocationID.x]", name.substr(dot + 1)) + ";\n";
   }
   src += "  sink[0] = h;\n}\n";
-  // vec3 members need a component for float(): make the probe pick .x of them.
-  for (const char* v :
-       {".v0", ".e1", ".e2", ".center", ".albedo", ".emission", ".bmin", ".bmax", ".origin", ".dir", ".cam_position",
-        ".cam_forward", ".cam_right", ".cam_up", ".background", ".accel_min", ".accel_max"}) {
-    std::string from = std::string(v) + "))", to = std::string(v) + ".x))";
-    for (std::size_t p = src.find(from); p != std::string::npos; p = src.find(from, p + to.size()))
-      src.replace(p, from.size(), to);
-  }
   GLuint program = link_probe(src);
   ASSERT_NE(program, 0u);
 
@@ -173,10 +175,7 @@ TEST(Layout, FrameParamsUniformBlockMatches) {
   for (const auto& [name, m] : kCpp) {
     if (name.rfind("FrameParams.", 0) != 0) continue;
     members.push_back(name.substr(12));
-    bool is_vec3 = m.struct_size > 0 && (members.back().rfind("cam_", 0) == 0 || members.back() == "background" ||
-                                         members.back().rfind("accel_", 0) == 0);
-    src += "  sink[" + std::to_string(members.size()) + "] = floatBitsToUint(float(u." + members.back() +
-           (is_vec3 ? ".x" : "") + "));\n";
+    src += "  sink[" + std::to_string(members.size()) + "] = " + probe_read("u", members.back()) + ";\n";
   }
   src += "}\n";
   GLuint program = link_probe(src);

@@ -32,8 +32,8 @@ struct AccelStats {
 };
 
 // Defaults chosen by the sweeps in BENCHMARKS.md (octrace bench --sweep-octree): leaf 16
-// and depth 12 trace within 2-9 % of smaller leaves or deeper trees, and build 3-4x faster
-// (leaf 8 would put moving the dragon past the viewer's 100 ms).
+// and depth 12 trace within 13 % of the fastest setting (leaf 4 or 8) and build 2.6-3.7x
+// faster than leaf 8, which keeps moving the dragon under the viewer's 100 ms.
 struct OctreeParams {
   int leaf_size = 16;  // split a node holding more primitives than this...
   int max_depth = 12;  // ...while it is shallower than this

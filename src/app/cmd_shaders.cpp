@@ -29,11 +29,12 @@ std::function<int()> add_shaders_command(CLI::App& c) {
     // Each with storage-buffer reads and with texel fetches (SceneBuffers picks one).
     for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
       for (const auto& [accel, accel_defines] : accels) {
-        for (const char* reads : {"storage", "texel"}) {
+        for (bool texel_fetch : {false, true}) {
           gpu::Defines defines = accel_defines;
-          if (reads == std::string_view("texel")) defines.emplace_back("OT_TEXEL_FETCH", "1");
+          if (texel_fetch) defines.emplace_back("OT_TEXEL_FETCH", "1");
           std::string stem = std::filesystem::path(program).stem().string();
-          std::filesystem::path out = std::filesystem::path(*dir) / fmt::format("{}_{}_{}.comp", stem, accel, reads);
+          std::filesystem::path out = std::filesystem::path(*dir) /
+                                      fmt::format("{}_{}_{}.comp", stem, accel, texel_fetch ? "texel" : "storage");
           std::ofstream(out) << gpu::expand_shader(program, defines).text;
           if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
           std::printf("%s\n", out.c_str());

@@ -22,14 +22,12 @@ uint ot_loop_truncated = 0u;
 // buffers both ways and compiles with OT_TEXEL_FETCH when they fit the texture limits.
 #if defined(OT_TEXEL_FETCH)
 layout(binding = OT_UNIT_TRIANGLES) uniform usamplerBuffer triangle_texels;
-vec3 triangle_vec(uint i, uint k) { return uintBitsToFloat(texelFetch(triangle_texels, int(3u * i + k)).xyz); }
-vec3 triangle_v0(uint i) { return triangle_vec(i, 0u); }
-vec3 triangle_e1(uint i) { return triangle_vec(i, 1u); }
-vec3 triangle_e2(uint i) { return triangle_vec(i, 2u); }
+uvec4 triangle_texel(uint i, uint k) { return texelFetch(triangle_texels, int(3u * i + k)); }  // v0, e1, e2
+vec3 triangle_v0(uint i) { return uintBitsToFloat(triangle_texel(i, 0u).xyz); }
+vec3 triangle_e1(uint i) { return uintBitsToFloat(triangle_texel(i, 1u).xyz); }
+vec3 triangle_e2(uint i) { return uintBitsToFloat(triangle_texel(i, 2u).xyz); }
 Triangle triangle_at(uint i) {
-  uvec4 a = texelFetch(triangle_texels, int(3u * i));
-  uvec4 b = texelFetch(triangle_texels, int(3u * i + 1u));
-  uvec4 c = texelFetch(triangle_texels, int(3u * i + 2u));
+  uvec4 a = triangle_texel(i, 0u), b = triangle_texel(i, 1u), c = triangle_texel(i, 2u);
   return Triangle(uintBitsToFloat(a.xyz), a.w, uintBitsToFloat(b.xyz), b.w, uintBitsToFloat(c.xyz), c.w);
 }
 #else
