@@ -98,7 +98,8 @@ TEST(Raycast, LoopsCutShortByTheDriverAreReported) {
 }
 
 // Texel fetches and storage-buffer reads of the same data give the same answers, bit for
-// bit; a driver whose buffer textures are too small for the scene gets storage reads.
+// bit; a driver whose buffer textures are too small for the scene gets storage reads. So
+// do the kernels that keep their sphere code in this scene without spheres.
 TEST(Raycast, TexelFetchesAndStorageReadsAgree) {
   GpuScene gpu = build_gpu_scene(test::mesh_scene("deer/deer_1508.obj"));
   Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {}), none = build_accel(AccelKind::None, gpu);
@@ -110,13 +111,15 @@ TEST(Raycast, TexelFetchesAndStorageReadsAgree) {
   small.max_texture_buffer_texels = static_cast<std::int64_t>(3 * gpu.triangles.size() - 1);
   for (const Accel* a : {&octree, &bvh, &none}) {
     RayCaster texel(test::gl().info(), gpu, *a, true), storage(test::gl().info(), gpu, *a, false),
-        too_small(small, gpu, *a, true);
+        too_small(small, gpu, *a, true), general(test::gl().info(), gpu, *a, true, false);
     EXPECT_TRUE(texel.texel_fetch());
     EXPECT_FALSE(storage.texel_fetch());
     EXPECT_FALSE(too_small.texel_fetch());
+    EXPECT_TRUE(texel.sphere_free());
+    EXPECT_FALSE(general.sphere_free());
     std::vector<gpu::HitRecord> by_texel = texel.cast(rays, false).hits;
     EXPECT_EQ(test::compare_hits(rays, expected, by_texel, 1e-6), "") << accel_name(a->kind);
-    for (RayCaster* other : {&storage, &too_small}) {
+    for (RayCaster* other : {&storage, &too_small, &general}) {
       std::vector<gpu::HitRecord> hits = other->cast(rays, false).hits;
       ASSERT_EQ(hits.size(), by_texel.size());
       std::size_t differ = 0;

@@ -195,6 +195,30 @@ TEST(Render, TexelFetchesAndStorageReadsRenderTheSameImage) {
   }
 }
 
+// A scene without spheres gets kernels without sphere code (SceneBuffers, OT_NO_SPHERES);
+// they trace and shade exactly as the kernels that keep it, so the pictures are the same
+// bit for bit. A scene with spheres keeps the sphere code whatever the option says.
+TEST(Render, SphereFreeKernelsRenderTheSameImage) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  s.render.width = s.render.height = 24;
+  for (AccelKind kind : {AccelKind::None, AccelKind::Octree, AccelKind::Bvh}) {
+    std::vector<vec4> accum[2];
+    for (bool specialize : {true, false}) {
+      RendererOptions options;
+      options.accel = kind;
+      options.specialize = specialize;
+      Renderer r(test::gl().info(), s, options);
+      EXPECT_EQ(r.sphere_free(), specialize) << accel_name(kind);
+      for (int i = 0; i < 2; ++i) r.render_pass();
+      accum[specialize] = r.accumulation();
+    }
+    ASSERT_EQ(accum[0].size(), 24u * 24u);
+    EXPECT_EQ(accum[0], accum[1]) << accel_name(kind);
+  }
+  Scene spheres = furnace_sphere("diffuse", 3);
+  EXPECT_FALSE(Renderer(test::gl().info(), spheres, RendererOptions{}).sphere_free());
+}
+
 TEST(Render, CountersCountEveryRay) {
   RenderCounters c;
   Scene zero = furnace_box(0.5, 1.0, 0, 16);

@@ -26,15 +26,20 @@ std::function<int()> add_shaders_command(CLI::App& c) {
         {"octree", {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}}},
         {"bvh", {{"OT_ACCEL_BVH", "1"}}},
     };
-    // Each with storage-buffer reads and with texel fetches (SceneBuffers picks one).
+    // Each with storage-buffer reads, with texel fetches, and with texel fetches for a scene
+    // without spheres (the variants SceneBuffers picks from).
+    const std::pair<const char*, gpu::Defines> reads[] = {
+        {"storage", {}},
+        {"texel", {{"OT_TEXEL_FETCH", "1"}}},
+        {"texel_nospheres", {{"OT_TEXEL_FETCH", "1"}, {"OT_NO_SPHERES", "1"}}},
+    };
     for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
       for (const auto& [accel, accel_defines] : accels) {
-        for (bool texel_fetch : {false, true}) {
+        for (const auto& [read, read_defines] : reads) {
           gpu::Defines defines = accel_defines;
-          if (texel_fetch) defines.emplace_back("OT_TEXEL_FETCH", "1");
+          defines.insert(defines.end(), read_defines.begin(), read_defines.end());
           std::string stem = std::filesystem::path(program).stem().string();
-          std::filesystem::path out = std::filesystem::path(*dir) /
-                                      fmt::format("{}_{}_{}.comp", stem, accel, texel_fetch ? "texel" : "storage");
+          std::filesystem::path out = std::filesystem::path(*dir) / fmt::format("{}_{}_{}.comp", stem, accel, read);
           std::ofstream(out) << gpu::expand_shader(program, defines).text;
           if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
           std::printf("%s\n", out.c_str());

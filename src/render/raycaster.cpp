@@ -6,8 +6,9 @@
 
 namespace ot {
 
-RayCaster::RayCaster(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& accel, bool texel_fetch)
-    : buffers_(gl, texel_fetch) {
+RayCaster::RayCaster(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& accel, bool texel_fetch,
+                     bool specialize)
+    : buffers_(gl, texel_fetch, specialize) {
   buffers_.upload_geometry(scene);
   buffers_.upload_accel(accel);
   gpu::FrameParams p{};

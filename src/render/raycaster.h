@@ -17,13 +17,16 @@ struct RaycastResult {
 
 class RayCaster {
 public:
-  // texel_fetch false: the kernel reads storage buffers only (see SceneBuffers).
-  RayCaster(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& accel, bool texel_fetch = true);
+  // texel_fetch false: the kernel reads storage buffers only; specialize false: it keeps its
+  // sphere code in a scene without spheres (see SceneBuffers).
+  RayCaster(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& accel, bool texel_fetch = true,
+            bool specialize = true);
   // Throws ot::Error if the driver cut loops short, unless allow_truncated (for tests).
   RaycastResult cast(const std::vector<gpu::RayQuery>& rays, bool any_hit, int repeats = 1,
                      bool allow_truncated = false);
   std::uint64_t gpu_bytes() const { return buffers_.bytes(); }
   bool texel_fetch() const { return buffers_.texel_fetch(); }
+  bool sphere_free() const { return buffers_.sphere_free(); }
 
 private:
   SceneBuffers buffers_;

@@ -7,7 +7,7 @@
 namespace ot {
 
 Renderer::Renderer(const gpu::GlInfo& gl, Scene& scene, const RendererOptions& options)
-    : gl_(gl), scene_(scene), options_(options), buffers_(gl, options.texel_fetch) {
+    : gl_(gl), scene_(scene), options_(options), buffers_(gl, options.texel_fetch, options.specialize) {
   width_ = scene.render.width;
   height_ = scene.render.height;
   max_depth_ = scene.render.max_depth;

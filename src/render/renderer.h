@@ -29,6 +29,7 @@ struct RendererOptions {
   AccelParams accel_params;
   int tile = 256;           // tile edge in pixels
   bool texel_fetch = true;  // false: the kernels read storage buffers only (see SceneBuffers)
+  bool specialize = true;   // false: the kernels keep their sphere code in a scene without spheres
 };
 
 class Renderer {
@@ -78,6 +79,7 @@ public:
   std::uint64_t gpu_bytes() const { return buffers_.bytes() + accum_.bytes() + counters_.bytes(); }
   const gpu::Buffer& accum_buffer() const { return accum_; }
   bool texel_fetch() const { return buffers_.texel_fetch(); }
+  bool sphere_free() const { return buffers_.sphere_free(); }
 
 private:
   void update_params();

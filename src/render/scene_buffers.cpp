@@ -17,8 +17,11 @@ void SceneBuffers::upload_geometry(const GpuScene& scene) {
   spheres_ = gpu::Buffer("sphere", scene.spheres, gl_);
   materials_ = gpu::Buffer("material", scene.materials, gl_);
   lights_ = gpu::Buffer("light", scene.lights, gl_);
-  if ((scene.prim_count() > kBruteUnrollFrom) != (prims_ > kBruteUnrollFrom)) programs_.clear();
+  bool sphere_free = allow_specialize_ && scene.spheres.empty();
+  if ((scene.prim_count() > kBruteUnrollFrom) != (prims_ > kBruteUnrollFrom) || sphere_free != sphere_free_)
+    programs_.clear();
   prims_ = scene.prim_count();
+  sphere_free_ = sphere_free;
   make_texel_views();
   gpu::check_gl("scene upload");
 }
@@ -79,6 +82,7 @@ const gpu::Program& SceneBuffers::program(const std::string& file) {
   if (it != programs_.end()) return it->second;
   gpu::Defines defines;
   if (texel_fetch_) defines.emplace_back("OT_TEXEL_FETCH", "1");
+  if (sphere_free_) defines.emplace_back("OT_NO_SPHERES", "1");
   if (accel_ == AccelKind::Octree) {
     defines.emplace_back("OT_ACCEL_OCTREE", "1");
     defines.emplace_back("OT_OCTREE_STACK", std::to_string(stack_));

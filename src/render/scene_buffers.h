@@ -4,7 +4,9 @@
 // ray caster. The traversal's data (triangles, primitive indices, nodes) is also shown as
 // buffer textures, read by texel fetches (OT_TEXEL_FETCH, intersect.glsl) wherever every
 // view fits the driver's GL_MAX_TEXTURE_BUFFER_SIZE; otherwise, or when texel fetches are
-// switched off, the kernels read the storage buffers. Both give the same answers.
+// switched off, the kernels read the storage buffers. For a scene without spheres the
+// kernels are compiled without sphere code (OT_NO_SPHERES, intersect.glsl) unless that
+// specialisation is switched off. Every variant gives the same answers.
 #pragma once
 #include <map>
 #include <memory>
@@ -19,8 +21,8 @@ namespace ot {
 
 class SceneBuffers {
 public:
-  explicit SceneBuffers(const gpu::GlInfo& gl, bool allow_texel_fetch = true)
-      : gl_(gl), allow_texel_fetch_(allow_texel_fetch) {}
+  explicit SceneBuffers(const gpu::GlInfo& gl, bool allow_texel_fetch = true, bool allow_specialize = true)
+      : gl_(gl), allow_texel_fetch_(allow_texel_fetch), allow_specialize_(allow_specialize) {}
 
   void upload_geometry(const GpuScene& scene);
   void upload_accel(const Accel& accel);
@@ -31,6 +33,7 @@ public:
 
   std::uint64_t bytes() const;                       // every buffer uploaded
   bool texel_fetch() const { return texel_fetch_; }  // the kernels read by texel fetches
+  bool sphere_free() const { return sphere_free_; }  // the kernels hold no sphere code
   const gpu::GlInfo& gl() const { return gl_; }
 
 private:
@@ -38,7 +41,9 @@ private:
 
   const gpu::GlInfo& gl_;
   bool allow_texel_fetch_;
+  bool allow_specialize_;
   bool texel_fetch_ = false;
+  bool sphere_free_ = false;
   gpu::Buffer params_, triangles_, normals_, spheres_, materials_, lights_, nodes_, indices_;
   gpu::TexelView triangle_texels_, index_texels_, node_texels_;
   AccelKind accel_ = AccelKind::None;

@@ -37,6 +37,16 @@ vec3 triangle_e2(uint i) { return triangles[i].e2; }
 Triangle triangle_at(uint i) { return triangles[i]; }
 #endif
 
+// OT_NO_SPHERES (set by the host for a scene without spheres) leaves the sphere code out of
+// the kernels: drivers that run SIMD lanes in lock step (llvmpipe) execute every branch
+// some lane might take, masked, so code for a primitive the scene lacks still costs there.
+// Every primitive id is then a triangle's, and branches on is_triangle fold away.
+#if defined(OT_NO_SPHERES)
+bool is_triangle(uint prim) { return true; }
+#else
+bool is_triangle(uint prim) { return prim < params.num_triangles; }
+#endif
+
 struct Hit {
   float t;
   uint prim;  // OT_NO_PRIM when nothing was hit

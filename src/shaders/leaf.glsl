@@ -2,7 +2,8 @@
 // triangles, then its spheres. The builds keep every leaf's list ascending, and sphere ids
 // follow triangle ids, so the triangles come first. Two loops rather than one test that
 // branches per primitive: SIMD drivers that run both sides of a branch (llvmpipe) then
-// pay for sphere tests only in leaves that hold spheres. Returns true when any_hit is set
+// pay for sphere tests only in leaves that hold spheres. In a scene without spheres
+// (OT_NO_SPHERES, see intersect.glsl) every entry is a triangle, and the loop is one. Returns true when any_hit is set
 // and something was hit: the caller stops there. Included by accel.glsl for the octree
 // and the BVH, whose leaves index prim_indices.
 
@@ -22,12 +23,14 @@ bool leaf_hits(uint first, uint count, vec3 o, vec3 d, float tmin, bool any_hit,
   uint num_triangles = params.num_triangles;
   for (; k < end; ++k) {
     uint prim = prim_index(k);
-    if (prim >= num_triangles) break;
+    if (!is_triangle(prim)) break;
     if (consider_triangle(prim, o, d, tmin, best) && any_hit) return true;
   }
+#if !defined(OT_NO_SPHERES)
   for (; k < end; ++k) {
     if (consider_sphere(prim_index(k) - num_triangles, o, d, tmin, best) && any_hit) return true;
   }
+#endif
   if (k < end) ot_loop_truncated = 1u;
   return false;
 }

@@ -11,13 +11,13 @@ struct LightSample {
 };
 
 float prim_area(uint prim) {
-  if (prim < params.num_triangles) return 0.5f * length(cross(triangle_e1(prim), triangle_e2(prim)));
+  if (is_triangle(prim)) return 0.5f * length(cross(triangle_e1(prim), triangle_e2(prim)));
   float r = spheres[prim - params.num_triangles].radius;
   return 4.0f * OT_PI * r * r;
 }
 
 uint prim_material(uint prim) {
-  return prim < params.num_triangles ? triangle_at(prim).material : spheres[prim - params.num_triangles].material;
+  return is_triangle(prim) ? triangle_at(prim).material : spheres[prim - params.num_triangles].material;
 }
 
 float light_pick_pmf(uint prim) {
@@ -54,7 +54,7 @@ float area_to_solid_angle(float pdf_area, vec3 p, vec3 point, vec3 normal) {
 // Density with which sample_light would have produced `point` on prim from p.
 float light_pdf(uint prim, vec3 p, vec3 point, vec3 normal) {
   float pmf = light_pick_pmf(prim);
-  if (prim >= params.num_triangles) {
+  if (!is_triangle(prim)) {
     Sphere sph = spheres[prim - params.num_triangles];
     vec3 dc = sph.center - p;
     float omc = sphere_one_minus_cos(sph.radius, dot(dc, dc));
@@ -67,7 +67,7 @@ LightSample sample_light(vec3 p, float u_pick, vec2 u) {
   LightSample ls;
   uint prim = lights[light_pick(u_pick)].prim;
   ls.emission = materials[prim_material(prim)].emission;
-  if (prim < params.num_triangles) {
+  if (is_triangle(prim)) {
     Triangle tri = triangle_at(prim);
     vec2 b = sample_uniform_triangle(u);
     ls.point = tri.v0 + b.x * tri.e1 + b.y * tri.e2;

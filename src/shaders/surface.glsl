@@ -12,7 +12,7 @@ struct Surface {
 
 Surface surface_at(Hit hit, vec3 o, vec3 d) {
   Surface s;
-  if (hit.prim < params.num_triangles) {
+  if (is_triangle(hit.prim)) {
     Triangle tri = triangle_at(hit.prim);
     s.p = tri.v0 + hit.uv.x * tri.e1 + hit.uv.y * tri.e2;
     s.n_out = normalize(cross(tri.e1, tri.e2));

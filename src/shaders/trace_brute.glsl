@@ -24,9 +24,11 @@ Hit brute_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
     if (consider_triangle(base, o, d, tmin, best) && any_hit) return best;
   }
   uint s = 0u;
+#if !defined(OT_NO_SPHERES)
   for (; s < params.num_spheres; ++s) {
     if (consider_sphere(s, o, d, tmin, best) && any_hit) return best;
   }
+#endif
   if (base < count || s < params.num_spheres) ot_loop_truncated = 1u;
   return best;
 }
