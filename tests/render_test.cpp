@@ -174,46 +174,32 @@ TEST(Render, AcceleratorsRenderTheSameImage) {
   EXPECT_EQ(none.pixels, bvh.pixels);
 }
 
-// The kernels read the traversal's data through buffer textures or storage buffers
-// (SceneBuffers); the two are the same bytes, so every accelerator's picture is the same bit for bit.
-TEST(Render, TexelFetchesAndStorageReadsRenderTheSameImage) {
-  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
-  s.render.width = s.render.height = 24;
-  for (AccelKind kind : {AccelKind::None, AccelKind::Octree, AccelKind::Bvh}) {
-    std::vector<vec4> accum[2];
-    for (bool texel_fetch : {true, false}) {
-      RendererOptions options;
-      options.accel = kind;
-      options.texel_fetch = texel_fetch;
-      Renderer r(test::gl().info(), s, options);
-      EXPECT_EQ(r.texel_fetch(), texel_fetch) << accel_name(kind);
-      for (int i = 0; i < 2; ++i) r.render_pass();
-      accum[texel_fetch] = r.accumulation();
-    }
-    ASSERT_EQ(accum[0].size(), 24u * 24u);
-    EXPECT_EQ(accum[0], accum[1]) << accel_name(kind);
-  }
+// The accumulation of two passes of the bunny with accelerator `kind`, kernel variant as
+// `texel_fetch` and `specialize` ask (the bunny has no spheres, so specialising applies).
+std::vector<vec4> two_passes(Scene& s, AccelKind kind, bool texel_fetch, bool specialize) {
+  RendererOptions options;
+  options.accel = kind;
+  options.texel_fetch = texel_fetch;
+  options.specialize = specialize;
+  Renderer r(test::gl().info(), s, options);
+  EXPECT_EQ(r.texel_fetch(), texel_fetch) << accel_name(kind);
+  EXPECT_EQ(r.sphere_free(), specialize) << accel_name(kind);
+  for (int i = 0; i < 2; ++i) r.render_pass();
+  return r.accumulation();
 }
 
-// A scene without spheres gets kernels without sphere code (SceneBuffers, OT_NO_SPHERES);
-// they trace and shade exactly as the kernels that keep it, so the pictures are the same
-// bit for bit. A scene with spheres keeps the sphere code whatever the option says.
-TEST(Render, SphereFreeKernelsRenderTheSameImage) {
+// The kernels read the traversal's data through buffer textures or storage buffers, and a
+// scene without spheres gets kernels without sphere code (SceneBuffers, OT_NO_SPHERES).
+// Each variant reads the same bytes and does the same arithmetic, so every accelerator's
+// picture is the same bit for bit. A scene with spheres keeps the sphere code.
+TEST(Render, KernelVariantsRenderTheSameImage) {
   Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
   s.render.width = s.render.height = 24;
   for (AccelKind kind : {AccelKind::None, AccelKind::Octree, AccelKind::Bvh}) {
-    std::vector<vec4> accum[2];
-    for (bool specialize : {true, false}) {
-      RendererOptions options;
-      options.accel = kind;
-      options.specialize = specialize;
-      Renderer r(test::gl().info(), s, options);
-      EXPECT_EQ(r.sphere_free(), specialize) << accel_name(kind);
-      for (int i = 0; i < 2; ++i) r.render_pass();
-      accum[specialize] = r.accumulation();
-    }
-    ASSERT_EQ(accum[0].size(), 24u * 24u);
-    EXPECT_EQ(accum[0], accum[1]) << accel_name(kind);
+    std::vector<vec4> texel_specialized = two_passes(s, kind, true, true);
+    ASSERT_EQ(texel_specialized.size(), 24u * 24u);
+    EXPECT_EQ(two_passes(s, kind, false, true), texel_specialized) << accel_name(kind) << ": storage reads";
+    EXPECT_EQ(two_passes(s, kind, true, false), texel_specialized) << accel_name(kind) << ": sphere code kept";
   }
   Scene spheres = furnace_sphere("diffuse", 3);
   EXPECT_FALSE(Renderer(test::gl().info(), spheres, RendererOptions{}).sphere_free());
