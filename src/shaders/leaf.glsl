@@ -3,9 +3,9 @@
 // follow triangle ids, so the triangles come first. Two loops rather than one test that
 // branches per primitive: SIMD drivers that run both sides of a branch (llvmpipe) then
 // pay for sphere tests only in leaves that hold spheres. In a scene without spheres
-// (OT_NO_SPHERES, see intersect.glsl) every entry is a triangle, and the loop is one. Returns true when any_hit is set
-// and something was hit: the caller stops there. Included by accel.glsl for the octree
-// and the BVH, whose leaves index prim_indices.
+// (OT_NO_SPHERES, see intersect.glsl) every entry is a triangle, and the loop is one.
+// Returns true when any_hit is set and something was hit: the caller stops there.
+// Included by accel.glsl for the octree and the BVH, whose leaves index prim_indices.
 
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_INDICES) readonly buffer PrimIndexBuffer { uint prim_indices[]; };
@@ -20,10 +20,12 @@ uint prim_index(uint k) { return prim_indices[k]; }
 bool leaf_hits(uint first, uint count, vec3 o, vec3 d, float tmin, bool any_hit, OT_INOUT(Hit) best) {
   uint end = first + count;
   uint k = first;
-  uint num_triangles = params.num_triangles;
+  uint num_triangles = params.num_triangles;  // read once: drivers may not hoist it
   for (; k < end; ++k) {
     uint prim = prim_index(k);
-    if (!is_triangle(prim)) break;
+#if !defined(OT_NO_SPHERES)
+    if (prim >= num_triangles) break;  // the spheres follow
+#endif
     if (consider_triangle(prim, o, d, tmin, best) && any_hit) return true;
   }
 #if !defined(OT_NO_SPHERES)
