@@ -48,6 +48,8 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(Light, cdf),
     OT_MEMBER(OctreeNode, first),
     OT_MEMBER(OctreeNode, count),
+    OT_MEMBER(OctreeNode, box_lo),
+    OT_MEMBER(OctreeNode, box_hi),
     OT_MEMBER(BvhNode, bmin),
     OT_MEMBER(BvhNode, first),
     OT_MEMBER(BvhNode, bmax),

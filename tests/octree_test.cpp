@@ -1,6 +1,8 @@
 // octree.cpp: the tree's invariants. Every primitive that touches a leaf's cell is in
 // that leaf, every primitive in a leaf touches its (widened) cell, interior nodes hold no
-// primitives, degenerate triangles never enter, and the statistics count what is there.
+// primitives, content boxes hold what lies inside their cells (a leaf's primitives, an
+// interior node's children's boxes), degenerate triangles never enter, and the
+// statistics count what is there.
 #include <gtest/gtest.h>
 
 #include "accel/accel.h"
@@ -15,6 +17,17 @@ struct Cell {
   Aabb box;
   std::uint32_t depth;
 };
+
+// Decoding a box rounds (cell.min + extent * fraction), so a child's box may poke out of its
+// parent's by an ulp of the coordinates where both end at the same cell face: eps allows that.
+bool contains(const Aabb& outer, const Aabb& inner, float eps = 0.0f) {
+  return glm::all(glm::lessThanEqual(outer.min - vec3(eps), inner.min)) &&
+         glm::all(glm::lessThanEqual(inner.max, outer.max + vec3(eps)));
+}
+
+float ulps_of(const Aabb& box) {
+  return 4e-7f * std::max(max_component(glm::abs(box.min)), max_component(glm::abs(box.max)));
+}
 
 std::vector<Cell> leaves_of(const Accel& a) {
   std::vector<Cell> leaves, stack{{0u, a.bounds, 0u}};
@@ -34,10 +47,24 @@ std::vector<Cell> leaves_of(const Accel& a) {
       // The occupancy mask says which children are non-empty leaves or interior nodes.
       const gpu::OctreeNode& child = a.octree_nodes[n.first + k];
       EXPECT_EQ(((n.count >> k) & 1u) != 0u, child.count != 0u);
+      if (child.count != 0u) {
+        EXPECT_TRUE(contains(octree_content_box(c.box, n), octree_content_box(b, child), ulps_of(c.box)))
+            << "node " << c.node << "'s content box must hold child " << k << "'s";
+      }
       stack.push_back({n.first + k, b, c.depth + 1});
     }
   }
   return leaves;
+}
+
+// The part of a primitive inside a box: the clipped triangle, or the sphere's bounds cut to the box.
+Aabb part_inside(const GpuScene& s, std::uint32_t prim, const Aabb& box) {
+  if (prim >= s.triangles.size()) {
+    const gpu::Sphere& sp = s.spheres[prim - s.triangles.size()];
+    return {glm::max(sp.center - vec3(sp.radius), box.min), glm::min(sp.center + vec3(sp.radius), box.max)};
+  }
+  const gpu::Triangle& t = s.triangles[prim];
+  return clipped_triangle_bounds(t.v0, t.v0 + t.e1, t.v0 + t.e2, box);
 }
 
 bool touches(const GpuScene& s, std::uint32_t prim, const Aabb& box) {
@@ -79,6 +106,8 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
       ASSERT_LT(prim, gpu.prim_count());
       EXPECT_TRUE(gpu.valid_prim(prim));
       EXPECT_TRUE(touches(gpu, prim, wide)) << "prim " << prim << " does not touch its leaf";
+      EXPECT_TRUE(contains(octree_content_box(c.box, n), part_inside(gpu, prim, c.box)))
+          << "prim " << prim << " reaches out of its leaf's content box";
       in_leaf[prim] = true;
     }
     for (std::uint32_t prim = 0; prim < gpu.prim_count(); ++prim) {
@@ -89,7 +118,7 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
   }
   EXPECT_EQ(a.stats.references, refs);
   EXPECT_EQ(a.stats.height, height);
-  EXPECT_EQ(a.stats.bytes, a.octree_nodes.size() * 8 + a.prim_indices.size() * 4);
+  EXPECT_EQ(a.stats.bytes, a.octree_nodes.size() * 16 + a.prim_indices.size() * 4);
   EXPECT_EQ(a.stats.skipped_degenerate, gpu.degenerate);
 }
 

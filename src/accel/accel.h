@@ -69,6 +69,8 @@ inline constexpr int kOctreeMaxDepth = 24;
 float accel_margin(const Aabb& scene_bounds);
 
 Accel build_octree(const GpuScene& scene, const OctreeParams& params);
+// The content box of an octree node (layout.h: box_lo, box_hi) whose cell is `cell`.
+Aabb octree_content_box(const Aabb& cell, const gpu::OctreeNode& node);
 Accel build_bvh(const GpuScene& scene, const BvhParams& params);
 Accel build_accel(AccelKind kind, const GpuScene& scene, const AccelParams& params = {});
 

@@ -2,12 +2,16 @@
 // than leaf_size primitives (and shallower than max_depth) splits into 8 equal children,
 // and only the parent's primitives are tested against them, exactly (overlap.h) against
 // child boxes widened by a small margin, so that rounding in the traversal can never
-// lose a primitive. Interior nodes keep no primitive lists. The top two levels are built
-// first; their 64 subtrees are built on all cores and appended in order.
+// lose a primitive. Interior nodes keep no primitive lists. Every node gets a content box
+// (layout.h): a leaf's bounds its primitives clipped to its cell, an interior node's the
+// union of its children's, so that the traversal can pass over the empty part of a cell.
+// The top two levels are built first; their 64 subtrees are built on all cores and
+// appended in order.
 #include <array>
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 #include "accel/accel.h"
 #include "accel/build_tasks.h"
@@ -37,6 +41,45 @@ Aabb child_box(const Aabb& box, unsigned c) {
   return b;
 }
 
+bool contains(const Aabb& outer, const Aabb& inner) {
+  return glm::all(glm::lessThanEqual(outer.min, inner.min)) && glm::all(glm::lessThanEqual(inner.max, outer.max));
+}
+
+constexpr float kBoxSteps = float(1u << OT_OCTREE_BOX_BITS);
+
+// A content box on its cell's grid (layout.h), rounded outwards and one step wider on
+// each side, so that rounding here never shrinks it.
+std::pair<std::uint32_t, std::uint32_t> encode_box(const Aabb& cell, const Aabb& content) {
+  const vec3 scale = kBoxSteps / cell.extent();
+  auto pack = [&](vec3 k) {
+    glm::uvec3 q(glm::clamp(k, vec3(0.0f), vec3(kBoxSteps - 1.0f)));
+    return q.x | q.y << OT_OCTREE_BOX_BITS | q.z << (2u * OT_OCTREE_BOX_BITS);
+  };
+  return {pack(glm::floor((content.min - cell.min) * scale) - 1.0f), pack(glm::ceil((content.max - cell.min) * scale))};
+}
+
+// Interior nodes' content boxes: the union of their children's, on their own grid. Children
+// follow their parents in the array, so one pass down finds the cells and one up the boxes.
+void fill_interior_boxes(std::vector<gpu::OctreeNode>& nodes, const Aabb& root) {
+  std::vector<Aabb> cells(nodes.size());
+  cells[0] = root;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i].count < OT_OCTREE_INTERIOR) continue;
+    for (unsigned c = 0; c < 8; ++c) cells[nodes[i].first + c] = child_box(cells[i], c);
+  }
+  std::vector<Aabb> content(nodes.size());
+  for (std::size_t i = nodes.size(); i-- > 0;) {
+    gpu::OctreeNode& n = nodes[i];
+    if (n.count < OT_OCTREE_INTERIOR) {
+      if (n.count > 0) content[i] = octree_content_box(cells[i], n);
+      continue;
+    }
+    for (unsigned c = 0; c < 8; ++c) content[i].grow(content[n.first + c]);
+    if (content[i].empty()) content[i] = cells[i];
+    std::tie(n.box_lo, n.box_hi) = encode_box(cells[i], content[i]);
+  }
+}
+
 class OctreeBuilder {
 public:
   OctreeBuilder(const GpuScene& scene, const OctreeParams& params) : scene_(scene), params_(params) {}
@@ -57,6 +100,7 @@ public:
     }
     accel.octree_nodes = std::move(top.nodes);
     accel.prim_indices = std::move(top.indices);
+    fill_interior_boxes(accel.octree_nodes, accel.bounds);
     return accel;
   }
 
@@ -139,9 +183,40 @@ private:
     }
   }
 
-  void make_leaf(Subtree& st, std::size_t slot, const std::vector<std::uint32_t>& prims) const {
-    st.nodes[slot] = {static_cast<std::uint32_t>(st.indices.size()), static_cast<std::uint32_t>(prims.size())};
+  void make_leaf(Subtree& st, std::size_t slot, const Aabb& cell, const std::vector<std::uint32_t>& prims) const {
+    auto [lo, hi] = leaf_box(cell, prims);
+    st.nodes[slot] = {static_cast<std::uint32_t>(st.indices.size()), static_cast<std::uint32_t>(prims.size()), lo, hi};
     st.indices.insert(st.indices.end(), prims.begin(), prims.end());
+  }
+
+  // A leaf's content box (layout.h): its primitives clipped to its cell, widened by two
+  // margins (the traversal's rounding, as for the cells) and rounded outwards to the
+  // 1/1024 grid of the cell, one more step on each side. Primitives inside the cell come
+  // first (their bounds are their part in it); one that reaches out of the cell is clipped
+  // only if its bounds cut to the cell would widen the box (clipping is most of the cost).
+  std::pair<std::uint32_t, std::uint32_t> leaf_box(const Aabb& cell, const std::vector<std::uint32_t>& prims) const {
+    const Aabb wide{cell.min - vec3(margin_), cell.max + vec3(margin_)};
+    auto cut = [&](std::uint32_t prim) {
+      return Aabb{glm::max(boxes_[prim].min, wide.min), glm::min(boxes_[prim].max, wide.max)};
+    };
+    auto inside = [&](std::uint32_t prim) {
+      return wide.contains(boxes_[prim].min) && wide.contains(boxes_[prim].max);
+    };
+    Aabb content;
+    for (std::uint32_t prim : prims) {
+      if (inside(prim)) content.grow(boxes_[prim]);
+    }
+    for (std::uint32_t prim : prims) {
+      if (inside(prim) || contains(content, cut(prim))) continue;
+      if (prim < scene_.triangles.size()) {
+        const gpu::Triangle& t = scene_.triangles[prim];
+        content.grow(clipped_triangle_bounds(t.v0, t.v0 + t.e1, t.v0 + t.e2, wide));
+      } else {
+        content.grow(cut(prim));
+      }
+    }
+    if (content.empty()) content = cell;
+    return encode_box(cell, {content.min - vec3(2.0f * margin_), content.max + vec3(2.0f * margin_)});
   }
 
   // Children's primitive lists, one set per depth, reused from node to node (depth first:
@@ -155,7 +230,7 @@ private:
                   std::vector<Task>* tasks, Scratch& scratch) {
     if (prims.size() <= static_cast<std::size_t>(params_.leaf_size) || depth >= params_.max_depth ||
         node_count_.load(std::memory_order_relaxed) > kMaxNodes) {
-      make_leaf(st, slot, prims);
+      make_leaf(st, slot, box, prims);
       return;
     }
     if (tasks && depth == kTaskDepth) {
@@ -169,7 +244,7 @@ private:
     for (const auto& c : children) total += c.size();
     // Splitting that copies (nearly) every primitive into every child does not help.
     if (total > 4 * prims.size()) {
-      make_leaf(st, slot, prims);
+      make_leaf(st, slot, box, prims);
       return;
     }
     const auto base = static_cast<std::uint32_t>(st.nodes.size());
@@ -177,7 +252,7 @@ private:
     node_count_.fetch_add(8, std::memory_order_relaxed);
     std::uint32_t mask = 0;
     for (unsigned c = 0; c < 8; ++c) mask |= children[c].empty() ? 0u : 1u << c;
-    st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask};
+    st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask, 0u, 0u};
     for (unsigned c = 0; c < 8; ++c) {
       build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks, scratch);
     }
@@ -219,6 +294,14 @@ void fill_octree_stats(Accel& accel) {
 }
 
 }  // namespace
+
+Aabb octree_content_box(const Aabb& cell, const gpu::OctreeNode& node) {
+  auto unpack = [](std::uint32_t bits, float offset) {
+    glm::uvec3 k(bits, bits >> OT_OCTREE_BOX_BITS, bits >> (2u * OT_OCTREE_BOX_BITS));
+    return (vec3(k & glm::uvec3((1u << OT_OCTREE_BOX_BITS) - 1u)) + offset) / kBoxSteps;
+  };
+  return {cell.min + cell.extent() * unpack(node.box_lo, 0.0f), cell.min + cell.extent() * unpack(node.box_hi, 1.0f)};
+}
 
 Accel build_octree(const GpuScene& scene, const OctreeParams& params) {
   auto start = std::chrono::steady_clock::now();

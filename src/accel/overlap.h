@@ -1,5 +1,6 @@
 // Exact primitive-box overlap tests for the octree build: the separating-axis test of
 // Akenine-Moeller for triangles (13 axes) and Arvo's distance test for spheres. Boxes are closed.
+// Also the bounds of a triangle clipped to a box, for the octree's leaf boxes.
 #pragma once
 #include "core/math.h"
 
@@ -22,6 +23,9 @@ private:
 };
 
 bool triangle_overlaps_box(vec3 v0, vec3 v1, vec3 v2, const Aabb& box);
+// The bounds of the part of the triangle inside the box (Sutherland-Hodgman clipping
+// against its six planes); empty if none is.
+Aabb clipped_triangle_bounds(vec3 v0, vec3 v1, vec3 v2, const Aabb& box);
 bool sphere_overlaps_box(vec3 center, float radius, const Aabb& box);
 
 }  // namespace ot

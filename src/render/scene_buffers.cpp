@@ -42,12 +42,12 @@ void SceneBuffers::upload_accel(const Accel& accel) {
   gpu::check_gl("accelerator upload");
 }
 
-// Views of the current buffers (octree nodes are 2 words, BVH nodes 8), and whether the
+// Views of the current buffers (octree nodes are 4 words, BVH nodes 8), and whether the
 // kernels read through them: only where no view would be clamped by the driver's limit.
 void SceneBuffers::make_texel_views() {
   triangle_texels_ = gpu::TexelView(triangles_, GL_RGBA32UI);
   index_texels_ = gpu::TexelView(indices_, GL_R32UI);
-  node_texels_ = gpu::TexelView(nodes_, accel_ == AccelKind::Bvh ? GL_RGBA32UI : GL_RG32UI);
+  node_texels_ = gpu::TexelView(nodes_, GL_RGBA32UI);
   auto fits = [&](const gpu::TexelView& v) { return v.texels() <= std::uint64_t(gl_.max_texture_buffer_texels); };
   bool texel_fetch = allow_texel_fetch_ && fits(triangle_texels_) && fits(index_texels_) && fits(node_texels_);
   if (texel_fetch != texel_fetch_) programs_.clear();

@@ -33,7 +33,7 @@ using uint = std::uint32_t;
 
 // Texture units of the buffer-texture views of the traversal's data (OT_TEXEL_FETCH): the
 // triangle, primitive-index and node buffers, read as 32-bit unsigned texels (RGBA for
-// Triangle and BvhNode, RG for OctreeNode, R for indices).
+// Triangle, BvhNode and OctreeNode, R for indices).
 #define OT_UNIT_TRIANGLES 8
 #define OT_UNIT_INDICES 9
 #define OT_UNIT_NODES 10
@@ -104,11 +104,19 @@ struct Light {
 // interior node has count = OT_OCTREE_INTERIOR | mask, its 8 children at
 // nodes[first .. first + 7] with first = 8 g + 1 (the root is node 0, then groups of 8),
 // child i covering the octant (i & 4 ? upper x : lower x, i & 2 ? y, i & 1 ? z), and bit
-// i of mask set unless child i is an empty leaf.
+// i of mask set unless child i is an empty leaf. A leaf's box_lo and box_hi bound the
+// part of its cell that its primitives occupy (see OT_OCTREE_BOX_BITS); interior nodes
+// leave them 0.
 struct OctreeNode {
   uint first;
   uint count;
+  uint box_lo;
+  uint box_hi;
 };
+
+// A leaf's content box, per axis in units of 1/1024 of its cell: box_lo holds the lower
+// corner (x in bits 0-9, y in 10-19, z in 20-29) as k / 1024, box_hi the upper as (k + 1) / 1024.
+#define OT_OCTREE_BOX_BITS 10u
 
 // BVH node: a leaf holds count primitives from prim_indices[first], ascending; an interior node has
 // count == OT_BVH_INTERIOR and its children at nodes[first] and nodes[first + 1].

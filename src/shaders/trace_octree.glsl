@@ -3,8 +3,9 @@
 // a node's mid-plane parameters tm lie halfway, and a child's come from choosing t0/tm/t1
 // per axis. A ray with negative direction components is mirrored through the
 // root's centre, and the mask a (4: x, 2: y, 1: z) maps the mirrored child number back.
-// Children are visited front to back; an explicit stack replaces the recursion.
-// Provides trace_closest and trace_any.
+// Children are visited front to back; an explicit stack replaces the recursion. Beyond
+// the paper, a node whose content box (the part of its cell its primitives occupy) the
+// ray misses is passed over. Provides trace_closest and trace_any.
 
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_NODES) readonly buffer OctreeNodeBuffer { OctreeNode octree_nodes[]; };
@@ -12,8 +13,8 @@ layout(std430, binding = OT_BINDING_NODES) readonly buffer OctreeNodeBuffer { Oc
 #if defined(OT_TEXEL_FETCH)  // see triangle_v0 in intersect.glsl
 layout(binding = OT_UNIT_NODES) uniform usamplerBuffer node_texels;
 OctreeNode octree_node(uint i) {
-  uvec2 texel = texelFetch(node_texels, int(i)).xy;
-  return OctreeNode(texel.x, texel.y);
+  uvec4 texel = texelFetch(node_texels, int(i));
+  return OctreeNode(texel.x, texel.y, texel.z, texel.w);
 }
 #else
 OctreeNode octree_node(uint i) { return octree_nodes[i]; }
@@ -58,6 +59,28 @@ vec3 octree_plane_t(vec3 root_t0, vec3 root_dt, uvec3 cell, float scale) {
   return root_t0 + root_dt * (vec3(ivec3(cell)) * scale);
 }
 
+// Corners of a node's content box (layout.h) as fractions of its cell.
+vec3 octree_box_fraction(uint bits, float offset) {
+  uvec3 k = uvec3(bits, bits >> OT_OCTREE_BOX_BITS, bits >> (2u * OT_OCTREE_BOX_BITS)) &
+            uvec3((1u << OT_OCTREE_BOX_BITS) - 1u);
+  return (vec3(ivec3(k)) + offset) * (1.0f / float(1u << OT_OCTREE_BOX_BITS));
+}
+
+// Whether the ray meets a node's content box within [tmin, tmax], from the plane
+// parameters ct0 / ct1 of its cell (mirrored ray: mirrored axes take the box flipped).
+// The build rounds boxes outwards by more than this rounds, and a box face on the cell's
+// face (fraction 0) has the cell's own parameter.
+bool octree_box_met(OctreeNode node, vec3 ct0, vec3 ct1, bvec3 mirrored, float tmin, float tmax) {
+  vec3 lo = octree_box_fraction(node.box_lo, 0.0f);
+  vec3 hi = octree_box_fraction(node.box_hi, 1.0f);
+  vec3 f0 = mix(lo, vec3(1.0f) - hi, mirrored);
+  vec3 f1 = mix(hi, vec3(1.0f) - lo, mirrored);
+  vec3 dct = ct1 - ct0;
+  float enter = max3(ct0 + dct * f0);
+  float leave = min3(ct0 + dct * f1);
+  return enter <= leave * OT_T_SLACK && leave >= tmin && enter <= tmax * OT_T_SLACK;
+}
+
 // The traversal proper. The node being walked is (group, depth, cell, c): its children
 // are nodes[8 group + 1 ..] (children come in aligned groups of 8 after the root), it lies
 // at depth `depth` and mirrored integer position `cell`, and c is the next child the ray
@@ -81,6 +104,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   if (d.y < 0.0f) { ro.y = bmin.y + bmax.y - o.y; rd.y = -d.y; a |= 2u; }
   if (d.z < 0.0f) { ro.z = bmin.z + bmax.z - o.z; rd.z = -d.z; a |= 1u; }
   rd = max(rd, vec3(1e-20f));
+  bvec3 mirrored = bvec3((a & 4u) != 0u, (a & 2u) != 0u, (a & 1u) != 0u);
   vec3 inv = vec3(1.0f) / rd;
   vec3 t0 = (bmin - ro) * inv;
   vec3 t1 = (bmax - ro) * inv;
@@ -115,7 +139,9 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
       if (enter > best.t * OT_T_SLACK) return best;  // front to back: everything left is farther
       uint next = octree_next_node(c, ct1);
       OctreeNode node = octree_node(8u * group + 1u + (c ^ a));
-      if (node.count >= OT_OCTREE_INTERIOR) {  // descend, keeping this node if it has more
+      // A node whose content box the ray misses is passed over like an empty leaf.
+      bool met = octree_box_met(node, ct0, ct1, mirrored, tmin, best.t);
+      if (node.count >= OT_OCTREE_INTERIOR && met) {  // descend, keeping this node if it has more
         if (next < 8u) {
           if (sp + 1 >= OT_OCTREE_STACK) {  // cannot happen: the host sizes the stack to the tree
             ot_loop_truncated = 1u;
@@ -145,7 +171,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
           c = entry & 7u;
         }
       }
-      if (node.count > 0u && leave >= tmin) {
+      if (node.count > 0u && node.count < OT_OCTREE_INTERIOR && met) {
         leaf_first = node.first;
         leaf_count = node.count;
         leaf_exit = leave;
