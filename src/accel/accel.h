@@ -32,7 +32,7 @@ struct AccelStats {
 };
 
 // Defaults chosen by the sweeps in BENCHMARKS.md (octrace bench --sweep-octree): leaf 16
-// and depth 12 trace within 13 % of the fastest setting (leaf 4 or 8) and build 2.6-3.7x
+// and depth 12 trace within 11 % of the fastest setting of the grid and build 1.4-2.4x
 // faster than leaf 8, which keeps moving the dragon under the viewer's 100 ms.
 struct OctreeParams {
   int leaf_size = 16;  // split a node holding more primitives than this...
