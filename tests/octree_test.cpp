@@ -19,14 +19,11 @@ struct Cell {
 };
 
 // Decoding a box rounds (cell.min + extent * fraction), so a child's box may poke out of its
-// parent's by an ulp of the coordinates where both end at the same cell face: eps allows that.
-bool contains(const Aabb& outer, const Aabb& inner, float eps = 0.0f) {
-  return glm::all(glm::lessThanEqual(outer.min - vec3(eps), inner.min)) &&
-         glm::all(glm::lessThanEqual(inner.max, outer.max + vec3(eps)));
-}
-
-float ulps_of(const Aabb& box) {
-  return 4e-7f * std::max(max_component(glm::abs(box.min)), max_component(glm::abs(box.max)));
+// parent's by an ulp of the coordinates where both end at the same cell face: the parent's
+// box widened by a few ulps of its cell's coordinates.
+Aabb widened_by_ulps(const Aabb& box, const Aabb& cell) {
+  float eps = 4e-7f * std::max(max_component(glm::abs(cell.min)), max_component(glm::abs(cell.max)));
+  return {box.min - vec3(eps), box.max + vec3(eps)};
 }
 
 std::vector<Cell> leaves_of(const Accel& a) {
@@ -48,7 +45,7 @@ std::vector<Cell> leaves_of(const Accel& a) {
       const gpu::OctreeNode& child = a.octree_nodes[n.first + k];
       EXPECT_EQ(((n.count >> k) & 1u) != 0u, child.count != 0u);
       if (child.count != 0u) {
-        EXPECT_TRUE(contains(octree_content_box(c.box, n), octree_content_box(b, child), ulps_of(c.box)))
+        EXPECT_TRUE(widened_by_ulps(octree_content_box(c.box, n), c.box).contains(octree_content_box(b, child)))
             << "node " << c.node << "'s content box must hold child " << k << "'s";
       }
       stack.push_back({n.first + k, b, c.depth + 1});
@@ -106,7 +103,7 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
       ASSERT_LT(prim, gpu.prim_count());
       EXPECT_TRUE(gpu.valid_prim(prim));
       EXPECT_TRUE(touches(gpu, prim, wide)) << "prim " << prim << " does not touch its leaf";
-      EXPECT_TRUE(contains(octree_content_box(c.box, n), part_inside(gpu, prim, c.box)))
+      EXPECT_TRUE(octree_content_box(c.box, n).contains(part_inside(gpu, prim, c.box)))
           << "prim " << prim << " reaches out of its leaf's content box";
       in_leaf[prim] = true;
     }

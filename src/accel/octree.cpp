@@ -41,10 +41,6 @@ Aabb child_box(const Aabb& box, unsigned c) {
   return b;
 }
 
-bool contains(const Aabb& outer, const Aabb& inner) {
-  return glm::all(glm::lessThanEqual(outer.min, inner.min)) && glm::all(glm::lessThanEqual(inner.max, outer.max));
-}
-
 constexpr float kBoxSteps = float(1u << OT_OCTREE_BOX_BITS);
 
 // A content box on its cell's grid (layout.h), rounded outwards and one step wider on
@@ -74,8 +70,7 @@ void fill_interior_boxes(std::vector<gpu::OctreeNode>& nodes, const Aabb& root) 
       if (n.count > 0) content[i] = octree_content_box(cells[i], n);
       continue;
     }
-    for (unsigned c = 0; c < 8; ++c) content[i].grow(content[n.first + c]);
-    if (content[i].empty()) content[i] = cells[i];
+    for (unsigned c = 0; c < 8; ++c) content[i].grow(content[n.first + c]);  // one child at least holds some
     std::tie(n.box_lo, n.box_hi) = encode_box(cells[i], content[i]);
   }
 }
@@ -199,15 +194,13 @@ private:
     auto cut = [&](std::uint32_t prim) {
       return Aabb{glm::max(boxes_[prim].min, wide.min), glm::min(boxes_[prim].max, wide.max)};
     };
-    auto inside = [&](std::uint32_t prim) {
-      return wide.contains(boxes_[prim].min) && wide.contains(boxes_[prim].max);
-    };
+    auto inside = [&](std::uint32_t prim) { return wide.contains(boxes_[prim]); };
     Aabb content;
     for (std::uint32_t prim : prims) {
       if (inside(prim)) content.grow(boxes_[prim]);
     }
     for (std::uint32_t prim : prims) {
-      if (inside(prim) || contains(content, cut(prim))) continue;
+      if (inside(prim) || content.contains(cut(prim))) continue;
       if (prim < scene_.triangles.size()) {
         const gpu::Triangle& t = scene_.triangles[prim];
         content.grow(clipped_triangle_bounds(t.v0, t.v0 + t.e1, t.v0 + t.e2, wide));
@@ -252,7 +245,7 @@ private:
     node_count_.fetch_add(8, std::memory_order_relaxed);
     std::uint32_t mask = 0;
     for (unsigned c = 0; c < 8; ++c) mask |= children[c].empty() ? 0u : 1u << c;
-    st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask, 0u, 0u};
+    st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask, 0u, 0u};  // box: fill_interior_boxes
     for (unsigned c = 0; c < 8; ++c) {
       build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks, scratch);
     }

@@ -45,6 +45,8 @@ struct Aabb {
   bool contains(vec3 p) const {
     return p.x >= min.x && p.y >= min.y && p.z >= min.z && p.x <= max.x && p.y <= max.y && p.z <= max.z;
   }
+  // Every point of b (none, if b is empty) lies in this box.
+  bool contains(const Aabb& b) const { return b.empty() || (contains(b.min) && contains(b.max)); }
 };
 
 }  // namespace ot

@@ -104,9 +104,9 @@ struct Light {
 // interior node has count = OT_OCTREE_INTERIOR | mask, its 8 children at
 // nodes[first .. first + 7] with first = 8 g + 1 (the root is node 0, then groups of 8),
 // child i covering the octant (i & 4 ? upper x : lower x, i & 2 ? y, i & 1 ? z), and bit
-// i of mask set unless child i is an empty leaf. A leaf's box_lo and box_hi bound the
-// part of its cell that its primitives occupy (see OT_OCTREE_BOX_BITS); interior nodes
-// leave them 0.
+// i of mask set unless child i is an empty leaf. box_lo and box_hi bound the part of the
+// node's cell that its primitives occupy (see OT_OCTREE_BOX_BITS): for a leaf its
+// primitives clipped to the cell, for an interior node the union of its children's boxes.
 struct OctreeNode {
   uint first;
   uint count;
@@ -114,7 +114,7 @@ struct OctreeNode {
   uint box_hi;
 };
 
-// A leaf's content box, per axis in units of 1/1024 of its cell: box_lo holds the lower
+// A node's content box, per axis in units of 1/1024 of its cell: box_lo holds the lower
 // corner (x in bits 0-9, y in 10-19, z in 20-29) as k / 1024, box_hi the upper as (k + 1) / 1024.
 #define OT_OCTREE_BOX_BITS 10u
 
