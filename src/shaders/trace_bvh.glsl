@@ -64,7 +64,10 @@ Hit bvh_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
           continue;
         }
       } else {
-        if (leaf_hits(n.first, n.count, o, d, tmin, any_hit, best)) return best;
+        if (leaf_hits(n.first, n.count, o, d, tmin, any_hit, best)) {  // an any-hit search is done
+          finished = true;
+          break;
+        }
       }
     }
     if (sp == 0) {

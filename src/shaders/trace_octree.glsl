@@ -59,25 +59,27 @@ vec3 octree_plane_t(vec3 root_t0, vec3 root_dt, uvec3 cell, float scale) {
   return root_t0 + root_dt * (vec3(ivec3(cell)) * scale);
 }
 
-// Corners of a node's content box (layout.h) as fractions of its cell.
-vec3 octree_box_fraction(uint bits, float offset) {
+// A content box corner's three fractions of the cell (layout.h), in 1/2^OT_OCTREE_BOX_BITS.
+vec3 octree_box_steps(uint bits) {
   uvec3 k = uvec3(bits, bits >> OT_OCTREE_BOX_BITS, bits >> (2u * OT_OCTREE_BOX_BITS)) &
             uvec3((1u << OT_OCTREE_BOX_BITS) - 1u);
-  return (vec3(ivec3(k)) + offset) * (1.0f / float(1u << OT_OCTREE_BOX_BITS));
+  return vec3(ivec3(k));
 }
 
 // Whether the ray meets a node's content box within [tmin, tmax], from the plane
-// parameters ct0 / ct1 of its cell (mirrored ray: mirrored axes take the box flipped).
-// The build rounds boxes outwards by more than this rounds, and a box face on the cell's
-// face (fraction 0) has the cell's own parameter.
-bool octree_box_met(OctreeNode node, vec3 ct0, vec3 ct1, bvec3 mirrored, float tmin, float tmax) {
-  vec3 lo = octree_box_fraction(node.box_lo, 0.0f);
-  vec3 hi = octree_box_fraction(node.box_hi, 1.0f);
-  vec3 f0 = mix(lo, vec3(1.0f) - hi, mirrored);
-  vec3 f1 = mix(hi, vec3(1.0f) - lo, mirrored);
-  vec3 dct = ct1 - ct0;
-  float enter = max3(ct0 + dct * f0);
-  float leave = min3(ct0 + dct * f1);
+// parameters ct0 / ct1 of its cell and dq, the parameter step of one box unit per axis.
+// For the mirrored ray a mirrored axis takes the box flipped: its near face is the far
+// one, k units from the cell's lower face becoming 1023 - k = k ^ 1023. `flip` has 1023 in
+// the fields of the mirrored axes; the far faces are counted from the cell's upper face.
+// The build rounds boxes outwards by more than this rounds, and a box face on a cell face
+// has the cell's own parameter.
+bool octree_box_met(OctreeNode node, vec3 ct0, vec3 ct1, vec3 dq, uint flip, float tmin, float tmax) {
+  const uint all = (1u << (3u * OT_OCTREE_BOX_BITS)) - 1u;
+  uint swap = (node.box_lo ^ node.box_hi) & flip;
+  uint near_bits = node.box_lo ^ swap ^ flip;
+  uint far_bits = node.box_hi ^ swap ^ flip ^ all;
+  float enter = max3(ct0 + dq * octree_box_steps(near_bits));
+  float leave = min3(ct1 - dq * octree_box_steps(far_bits));
   return enter <= leave * OT_T_SLACK && leave >= tmin && enter <= tmax * OT_T_SLACK;
 }
 
@@ -104,7 +106,9 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   if (d.y < 0.0f) { ro.y = bmin.y + bmax.y - o.y; rd.y = -d.y; a |= 2u; }
   if (d.z < 0.0f) { ro.z = bmin.z + bmax.z - o.z; rd.z = -d.z; a |= 1u; }
   rd = max(rd, vec3(1e-20f));
-  bvec3 mirrored = bvec3((a & 4u) != 0u, (a & 2u) != 0u, (a & 1u) != 0u);
+  const uint field = (1u << OT_OCTREE_BOX_BITS) - 1u;
+  uint flip = ((a & 4u) != 0u ? field : 0u) | ((a & 2u) != 0u ? field << OT_OCTREE_BOX_BITS : 0u) |
+              ((a & 1u) != 0u ? field << (2u * OT_OCTREE_BOX_BITS) : 0u);
   vec3 inv = vec3(1.0f) / rd;
   vec3 t0 = (bmin - ro) * inv;
   vec3 t1 = (bmax - ro) * inv;
@@ -118,6 +122,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   }
   uint stack[OT_OCTREE_STACK];
   int sp = -1;
+  stack[0] = 0u;  // read (not used) by a pop that finishes
   uint group = root.first >> 3u;
   uint depth = 0u;
   uvec3 cell = uvec3(0u);
@@ -131,46 +136,43 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
     float leaf_exit = 0.0f;
     while (walking) {
       float child_scale = uintBitsToFloat((126u - depth) << 23u);  // 2^-(depth + 1)
+      vec3 dq = dt * uintBitsToFloat((126u - OT_OCTREE_BOX_BITS - depth) << 23u);
       uvec3 child_cell = 2u * cell + uvec3((c >> 2u) & 1u, (c >> 1u) & 1u, c & 1u);
       vec3 ct0 = octree_plane_t(t0, dt, child_cell, child_scale);
       vec3 ct1 = octree_plane_t(t0, dt, child_cell + uvec3(1u), child_scale);
       float enter = max3(ct0);
       float leave = min3(ct1);
-      if (enter > best.t * OT_T_SLACK) return best;  // front to back: everything left is farther
       uint next = octree_next_node(c, ct1);
       OctreeNode node = octree_node(8u * group + 1u + (c ^ a));
       // A node whose content box the ray misses is passed over like an empty leaf.
-      bool met = octree_box_met(node, ct0, ct1, mirrored, tmin, best.t);
-      if (node.count >= OT_OCTREE_INTERIOR && met) {  // descend, keeping this node if it has more
-        if (next < 8u) {
-          if (sp + 1 >= OT_OCTREE_STACK) {  // cannot happen: the host sizes the stack to the tree
-            ot_loop_truncated = 1u;
-            return best;
-          }
-          ++sp;
-          stack[sp] = (group << 8u) | (depth << 3u) | next;
-        }
-        vec3 ctm = octree_plane_t(t0, dt, 2u * child_cell + uvec3(1u), 0.5f * child_scale);
-        group = node.first >> 3u;
-        depth += 1u;
-        cell = child_cell;
-        c = octree_first_node(ctm, max(enter, tmin));
-        continue;
+      bool met = octree_box_met(node, ct0, ct1, dq, flip, tmin, best.t);
+      // The step as selects rather than branches: a lock-step driver runs every branch
+      // anyway, and pays for each variable a branch assigns.
+      bool descend = node.count >= OT_OCTREE_INTERIOR && met;
+      bool pop = !descend && next >= 8u;  // this node is done: resume the nearest kept one
+      if (descend && next < 8u) {  // descending keeps this node if it has more ahead
+        // Cannot overflow: the host sizes the stack to the tree. Were it to, the ray is flagged.
+        if (sp + 1 >= OT_OCTREE_STACK) ot_loop_truncated = 1u;
+        sp = min(sp + 1, OT_OCTREE_STACK - 1);
+        stack[sp] = (group << 8u) | (depth << 3u) | next;
       }
-      c = next;
-      if (next >= 8u) {  // this node is done: resume the nearest kept one, or finish
-        if (sp < 0) {
-          walking = false;
-        } else {
-          uint entry = stack[sp];
-          --sp;
-          uint kept_depth = (entry >> 3u) & 31u;
-          cell = cell >> (depth - kept_depth);
-          depth = kept_depth;
-          group = entry >> 8u;
-          c = entry & 7u;
-        }
+      uint entry = stack[max(sp, 0)];
+      uint kept_depth = (entry >> 3u) & 31u;
+      vec3 ctm = octree_plane_t(t0, dt, 2u * child_cell + uvec3(1u), 0.5f * child_scale);
+      uint first = octree_first_node(ctm, max(enter, tmin));
+      bool finished = pop && sp < 0;
+      bool resume = pop && sp >= 0;
+      group = descend ? node.first >> 3u : (resume ? entry >> 8u : group);
+      cell = descend ? child_cell : (resume ? cell >> (depth - kept_depth) : cell);
+      c = descend ? first : (resume ? entry & 7u : next);
+      depth = descend ? depth + 1u : (resume ? kept_depth : depth);
+      sp -= resume ? 1 : 0;
+      // Front to back: beyond the closest hit everything left is farther.
+      if (enter > best.t * OT_T_SLACK) {
+        walking = false;
+        break;
       }
+      walking = !finished;  // the node's own leaf, if any, is still tested
       if (node.count > 0u && node.count < OT_OCTREE_INTERIOR && met) {
         leaf_first = node.first;
         leaf_count = node.count;
@@ -179,9 +181,11 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
       }
     }
     if (leaf_count == 0u) break;
-    if (leaf_hits(leaf_first, leaf_count, o, d, tmin, any_hit, best)) return best;
     // A hit inside this leaf's interval is final; one beyond it only shortens the ray.
-    if (best.t * OT_T_SLACK <= leaf_exit) return best;
+    if (leaf_hits(leaf_first, leaf_count, o, d, tmin, any_hit, best) || best.t * OT_T_SLACK <= leaf_exit) {
+      walking = false;
+      break;
+    }
   }
   // Finishing clears `walking`; a loop cut short leaves it set.
   if (walking) ot_loop_truncated = 1u;
