@@ -38,6 +38,18 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
   for (auto& t : pool) t.join();
 }
 
+// Makes room in `top` for all of `subs`, so that appending them moves nothing.
+template <class Node>
+void reserve_for_subtrees(Subtree<Node>& top, const std::vector<Subtree<Node>>& subs) {
+  std::size_t nodes = top.nodes.size(), indices = top.indices.size();
+  for (const Subtree<Node>& sub : subs) {
+    nodes += sub.nodes.size() - 1;
+    indices += sub.indices.size();
+  }
+  top.nodes.reserve(nodes);
+  top.indices.reserve(indices);
+}
+
 // Appends `sub` so that its root lands in top.nodes[slot]: interior nodes' child indices
 // move with the nodes, leaves' primitive ranges with the indices.
 template <class Node, class IsInterior>

@@ -59,6 +59,7 @@ public:
     build_node(top, 0, 0, prims_.size(), 0, &tasks);
     std::vector<Subtree> subtrees(tasks.size());
     run_tasks(tasks, subtrees);
+    reserve_for_subtrees(top, subtrees);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       append_subtree(top, tasks[i].slot, subtrees[i], [](const gpu::BvhNode& n) { return n.count == OT_BVH_INTERIOR; });
     }

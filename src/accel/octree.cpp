@@ -54,27 +54,6 @@ std::pair<std::uint32_t, std::uint32_t> encode_box(const Aabb& cell, const Aabb&
   return {pack(glm::floor((content.min - cell.min) * scale) - 1.0f), pack(glm::ceil((content.max - cell.min) * scale))};
 }
 
-// Interior nodes' content boxes: the union of their children's, on their own grid. Children
-// follow their parents in the array, so one pass down finds the cells and one up the boxes.
-void fill_interior_boxes(std::vector<gpu::OctreeNode>& nodes, const Aabb& root) {
-  std::vector<Aabb> cells(nodes.size());
-  cells[0] = root;
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    if (nodes[i].count < OT_OCTREE_INTERIOR) continue;
-    for (unsigned c = 0; c < 8; ++c) cells[nodes[i].first + c] = child_box(cells[i], c);
-  }
-  std::vector<Aabb> content(nodes.size());
-  for (std::size_t i = nodes.size(); i-- > 0;) {
-    gpu::OctreeNode& n = nodes[i];
-    if (n.count < OT_OCTREE_INTERIOR) {
-      if (n.count > 0) content[i] = octree_content_box(cells[i], n);
-      continue;
-    }
-    for (unsigned c = 0; c < 8; ++c) content[i].grow(content[n.first + c]);  // one child at least holds some
-    std::tie(n.box_lo, n.box_hi) = encode_box(cells[i], content[i]);
-  }
-}
-
 class OctreeBuilder {
 public:
   OctreeBuilder(const GpuScene& scene, const OctreeParams& params) : scene_(scene), params_(params) {}
@@ -88,18 +67,36 @@ public:
     auto scratch = std::make_unique<Scratch>();
     build_node(top, 0, accel.bounds, prims, 0, &tasks, *scratch);
     std::vector<Subtree> subtrees(tasks.size());
-    run_tasks(tasks, subtrees);
+    std::vector<Aabb> task_content(tasks.size());
+    run_tasks(tasks, subtrees, task_content);
+    std::vector<int> task_at(top.nodes.size(), -1);  // the task whose subtree lands in a slot
+    for (std::size_t i = 0; i < tasks.size(); ++i) task_at[tasks[i].slot] = static_cast<int>(i);
+    top_content(top, 0, accel.bounds, task_at, task_content);
+    reserve_for_subtrees(top, subtrees);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       append_subtree(top, tasks[i].slot, subtrees[i],
                      [](const gpu::OctreeNode& n) { return n.count >= OT_OCTREE_INTERIOR; });
     }
     accel.octree_nodes = std::move(top.nodes);
     accel.prim_indices = std::move(top.indices);
-    fill_interior_boxes(accel.octree_nodes, accel.bounds);
     return accel;
   }
 
 private:
+  // The content boxes of the top levels' interior nodes, once the tasks below them are
+  // built: as in build_node, the union of their children's.
+  Aabb top_content(Subtree& top, std::size_t slot, const Aabb& cell, const std::vector<int>& task_at,
+                   const std::vector<Aabb>& task_content) const {
+    if (task_at[slot] >= 0) return task_content[static_cast<std::size_t>(task_at[slot])];
+    gpu::OctreeNode& n = top.nodes[slot];
+    if (n.count < OT_OCTREE_INTERIOR) return n.count > 0 ? octree_content_box(cell, n) : Aabb{};
+    Aabb content;
+    for (unsigned c = 0; c < 8; ++c)
+      content.grow(top_content(top, n.first + c, child_box(cell, c), task_at, task_content));
+    std::tie(n.box_lo, n.box_hi) = encode_box(cell, content);
+    return content;
+  }
+
   // The valid primitives, their boxes, the root box and the margin.
   std::vector<std::uint32_t> collect_prims(Accel& accel) {
     std::vector<std::uint32_t> prims;
@@ -178,10 +175,13 @@ private:
     }
   }
 
-  void make_leaf(Subtree& st, std::size_t slot, const Aabb& cell, const std::vector<std::uint32_t>& prims) const {
+  // Returns the leaf's content box as the traversal decodes it (empty for an empty leaf).
+  Aabb make_leaf(Subtree& st, std::size_t slot, const Aabb& cell, const std::vector<std::uint32_t>& prims) const {
     auto [lo, hi] = leaf_box(cell, prims);
-    st.nodes[slot] = {static_cast<std::uint32_t>(st.indices.size()), static_cast<std::uint32_t>(prims.size()), lo, hi};
+    gpu::OctreeNode& n = st.nodes[slot];
+    n = {static_cast<std::uint32_t>(st.indices.size()), static_cast<std::uint32_t>(prims.size()), lo, hi};
     st.indices.insert(st.indices.end(), prims.begin(), prims.end());
+    return prims.empty() ? Aabb{} : octree_content_box(cell, n);
   }
 
   // A leaf's content box (layout.h): its primitives clipped to its cell, widened by two
@@ -219,16 +219,18 @@ private:
     std::array<std::array<std::vector<std::uint32_t>, 8>, kOctreeMaxDepth + 1> levels;
   };
 
-  void build_node(Subtree& st, std::size_t slot, const Aabb& box, std::vector<std::uint32_t>& prims, int depth,
+  // Builds the node in st.nodes[slot] and returns its content box: a leaf's as decoded,
+  // an interior node's the union of its children's, encoded into it (layout.h). A node
+  // left to a task gets its box later (top_content).
+  Aabb build_node(Subtree& st, std::size_t slot, const Aabb& box, std::vector<std::uint32_t>& prims, int depth,
                   std::vector<Task>* tasks, Scratch& scratch) {
     if (prims.size() <= static_cast<std::size_t>(params_.leaf_size) || depth >= params_.max_depth ||
         node_count_.load(std::memory_order_relaxed) > kMaxNodes) {
-      make_leaf(st, slot, box, prims);
-      return;
+      return make_leaf(st, slot, box, prims);
     }
     if (tasks && depth == kTaskDepth) {
       tasks->push_back({slot, box, std::move(prims)});
-      return;
+      return {};
     }
     std::array<std::vector<std::uint32_t>, 8>& children = scratch.levels[static_cast<std::size_t>(depth)];
     for (auto& c : children) c.clear();
@@ -236,26 +238,26 @@ private:
     std::size_t total = 0;
     for (const auto& c : children) total += c.size();
     // Splitting that copies (nearly) every primitive into every child does not help.
-    if (total > 4 * prims.size()) {
-      make_leaf(st, slot, box, prims);
-      return;
-    }
+    if (total > 4 * prims.size()) return make_leaf(st, slot, box, prims);
     const auto base = static_cast<std::uint32_t>(st.nodes.size());
     st.nodes.resize(base + 8);
     node_count_.fetch_add(8, std::memory_order_relaxed);
     std::uint32_t mask = 0;
     for (unsigned c = 0; c < 8; ++c) mask |= children[c].empty() ? 0u : 1u << c;
-    st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask, 0u, 0u};  // box: fill_interior_boxes
+    Aabb content;
     for (unsigned c = 0; c < 8; ++c) {
-      build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks, scratch);
+      content.grow(build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks, scratch));
     }
+    auto [lo, hi] = encode_box(box, content);  // one child at least holds some
+    st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask, lo, hi};
+    return content;
   }
 
-  void run_tasks(std::vector<Task>& tasks, std::vector<Subtree>& out) {
+  void run_tasks(std::vector<Task>& tasks, std::vector<Subtree>& out, std::vector<Aabb>& content) {
     std::vector<std::unique_ptr<Scratch>> scratch(worker_count(tasks.size(), params_.threads));
     for (auto& s : scratch) s = std::make_unique<Scratch>();
     parallel_for(tasks.size(), params_.threads, [&](std::size_t i, unsigned worker) {
-      build_node(out[i], 0, tasks[i].box, tasks[i].prims, kTaskDepth, nullptr, *scratch[worker]);
+      content[i] = build_node(out[i], 0, tasks[i].box, tasks[i].prims, kTaskDepth, nullptr, *scratch[worker]);
     });
   }
 
