@@ -221,7 +221,8 @@ private:
 
   // Builds the node in st.nodes[slot] and returns its content box: a leaf's as decoded,
   // an interior node's the union of its children's, encoded into it (layout.h). A node
-  // left to a task gets its box later (top_content).
+  // left to a task, and the top-level nodes above it, get their boxes once the tasks are
+  // built (top_content).
   Aabb build_node(Subtree& st, std::size_t slot, const Aabb& box, std::vector<std::uint32_t>& prims, int depth,
                   std::vector<Task>* tasks, Scratch& scratch) {
     if (prims.size() <= static_cast<std::size_t>(params_.leaf_size) || depth >= params_.max_depth ||
@@ -248,7 +249,7 @@ private:
     for (unsigned c = 0; c < 8; ++c) {
       content.grow(build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks, scratch));
     }
-    auto [lo, hi] = encode_box(box, content);  // one child at least holds some
+    auto [lo, hi] = encode_box(box, content);  // above tasks: redone by top_content
     st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask, lo, hi};
     return content;
   }

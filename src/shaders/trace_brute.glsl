@@ -6,7 +6,7 @@
 // (OT_BRUTE_UNROLL, set by the host) test 32 triangles per iteration, unrolled by hand,
 // so that a 100k-triangle scene costs ~3k of the budget per ray rather than 100k.
 // An any-hit search ends at the first hit by leaving the loops, not by returning from
-// inside them, which llvmpipe runs markedly slower (16 % in path tracing on the deer).
+// inside them, which llvmpipe runs markedly slower (14-22 % fewer rays/s in path tracing).
 #define OT_BRUTE_STEP(k) \
   if (consider_triangle(base + (k), o, d, tmin, best) && any_hit) done = true;
 #define OT_BRUTE_STEP4(k) OT_BRUTE_STEP(k) OT_BRUTE_STEP(k + 1u) OT_BRUTE_STEP(k + 2u) OT_BRUTE_STEP(k + 3u)
