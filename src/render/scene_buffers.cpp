@@ -2,12 +2,18 @@
 
 #include <fmt/format.h>
 
+#include "core/error.h"
+
 namespace ot {
 namespace {
 
 // Brute force over more primitives than this is unrolled (trace_brute.glsl): 2048 x 18
 // rays per path stays inside llvmpipe's loop budget with the plain loop, which is faster there.
 constexpr std::uint32_t kBruteUnrollFrom = 2048;
+
+// The words trace_octree.glsl's and trace_bvh.glsl's stacks can have (OT_*_STACK_WORDS).
+constexpr std::uint32_t kOctreeStackWords = 32;
+constexpr std::uint32_t kBvhStackWords = 64;
 
 }  // namespace
 
@@ -34,10 +40,16 @@ void SceneBuffers::upload_accel(const Accel& accel) {
   else
     nodes_ = gpu::Buffer("empty-node", 0, nullptr, gl_);
   indices_ = gpu::Buffer("primitive-index", accel.prim_indices, gl_);
-  std::uint32_t stack = accel.kind == AccelKind::Octree ? accel.stats.height + 1 : 2;
+  // A traversal keeps at most one node per level: height + 1 words (the kernels' shift
+  // registers cost a select per word and step, so they are sized to the tree).
+  std::uint32_t stack = std::max<std::uint32_t>(accel.stats.height + 1, 2);
+  std::uint32_t words = accel.kind == AccelKind::Octree ? kOctreeStackWords : kBvhStackWords;
+  if (accel.kind != AccelKind::None && stack > words)
+    throw Error(
+        fmt::format("the accelerator's height {} exceeds the kernels' stack of {} words", accel.stats.height, words));
   if (accel.kind != accel_ || stack != stack_) programs_.clear();
   accel_ = accel.kind;
-  stack_ = std::max<std::uint32_t>(stack, 2);
+  stack_ = stack;
   make_texel_views();
   gpu::check_gl("accelerator upload");
 }
@@ -88,6 +100,7 @@ const gpu::Program& SceneBuffers::program(const std::string& file) {
     defines.emplace_back("OT_OCTREE_STACK", std::to_string(stack_));
   } else if (accel_ == AccelKind::Bvh) {
     defines.emplace_back("OT_ACCEL_BVH", "1");
+    defines.emplace_back("OT_BVH_STACK", std::to_string(stack_));
   } else {
     defines.emplace_back("OT_ACCEL_NONE", "1");
     if (prims_ > kBruteUnrollFrom) defines.emplace_back("OT_BRUTE_UNROLL", "1");

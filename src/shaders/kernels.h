@@ -38,6 +38,7 @@ struct OctreeKernel : SceneKernel {
   std::span<const OctreeNode> octree_nodes;
   std::span<const uint> prim_indices;
 #include "leaf.glsl"
+#include "shift_stack.glsl"
 #include "trace_octree.glsl"
 };
 
@@ -45,6 +46,7 @@ struct BvhKernel : SceneKernel {
   std::span<const BvhNode> bvh_nodes;
   std::span<const uint> prim_indices;
 #include "leaf.glsl"
+#include "shift_stack.glsl"
 #include "trace_bvh.glsl"
 };
 

@@ -1,5 +1,6 @@
 // BVH traversal: an explicit stack of nodes with their entry distances, the nearer child
-// first, and nodes farther than the closest hit so far skipped. Box tests use the slab
+// first, and nodes farther than the closest hit so far skipped. The stack is a shift
+// register (shift_stack.glsl) of OT_BVH_STACK words, the tree's height + 1. Box tests use the slab
 // method with the exit distance widened by 1 + 2 gamma(3) (Ize 2013), so no grazing ray
 // misses a box it touches. Provides trace_closest and trace_any.
 
@@ -17,7 +18,24 @@ BvhNode bvh_node(uint i) {
 BvhNode bvh_node(uint i) { return bvh_nodes[i]; }
 #endif
 
-#define OT_BVH_STACK 64
+#ifndef OT_BVH_STACK
+#define OT_BVH_STACK 61  // the deepest tree: bvh.cpp's depth limit 60
+#endif
+#define OT_BVH_STACK_WORDS 64  // the words the shift register names, OT_BVH_STACK of them used
+#define OT_BVH_CLEAR_WORD(i) \
+  stack_node[i] = 0u;          \
+  stack_t[i] = OT_INF;
+// Push: word i takes word i - 1 (from the bottom up); pop: word i takes word i + 1.
+#define OT_BVH_PUSH_WORD(i)                                                    \
+  if (i > 0 && i < OT_BVH_STACK) {                                             \
+    stack_node[i] = push ? stack_node[max(i - 1, 0)] : stack_node[i];         \
+    stack_t[i] = push ? stack_t[max(i - 1, 0)] : stack_t[i];                  \
+  }
+#define OT_BVH_POP_WORD(i)                                                                  \
+  if (i + 1 < OT_BVH_STACK) {                                                               \
+    stack_node[i] = descend ? stack_node[i] : stack_node[min(i + 1, OT_BVH_STACK_WORDS - 1)]; \
+    stack_t[i] = descend ? stack_t[i] : stack_t[min(i + 1, OT_BVH_STACK_WORDS - 1)];          \
+  }
 
 // Entry distance of the ray into node i, or OT_INF if it misses it within (tmin, tmax].
 float bvh_enter(uint i, vec3 o, vec3 inv_d, float tmin, float tmax) {
@@ -38,45 +56,49 @@ Hit bvh_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
                  abs(d.y) < 1e-20f ? (d.y < 0.0f ? -1e-20f : 1e-20f) : d.y,
                  abs(d.z) < 1e-20f ? (d.z < 0.0f ? -1e-20f : 1e-20f) : d.z);
   vec3 inv_d = vec3(1.0f) / dd;
-  uint stack_node[OT_BVH_STACK];
-  float stack_t[OT_BVH_STACK];
-  int sp = 0;
+  uint stack_node[OT_BVH_STACK_WORDS];
+  float stack_t[OT_BVH_STACK_WORDS];
+  OT_UP_64(OT_BVH_CLEAR_WORD)
+  int sp = 0;  // words in use
   uint node = 0u;
   float enter = bvh_enter(0u, o, inv_d, tmin, best.t);
   bool finished = false;
   while (!finished) {
+    bool push = false;     // the farther child is kept for later
+    bool descend = false;  // the nearer child is next; otherwise the top of the stack
+    uint near_node = 0u;
+    uint far_node = 0u;
+    float near_t = OT_INF;
+    float far_t = OT_INF;
     if (enter != OT_INF && enter <= best.t * OT_T_SLACK) {
       BvhNode n = bvh_node(node);
       if (n.count == OT_BVH_INTERIOR) {
         float el = bvh_enter(n.first, o, inv_d, tmin, best.t);
         float er = bvh_enter(n.first + 1u, o, inv_d, tmin, best.t);
-        uint near_node = el <= er ? n.first : n.first + 1u;
-        float near_t = min(el, er);
-        float far_t = max(el, er);
-        if (far_t != OT_INF && sp < OT_BVH_STACK) {
-          stack_node[sp] = el <= er ? n.first + 1u : n.first;
-          stack_t[sp] = far_t;
-          ++sp;
-        }
-        if (near_t != OT_INF) {
-          node = near_node;
-          enter = near_t;
-          continue;
-        }
-      } else {
-        if (leaf_hits(n.first, n.count, o, d, tmin, any_hit, best)) {  // an any-hit search is done
-          finished = true;
-          break;
-        }
+        near_node = el <= er ? n.first : n.first + 1u;
+        far_node = el <= er ? n.first + 1u : n.first;
+        near_t = min(el, er);
+        far_t = max(el, er);
+        push = far_t != OT_INF;
+        descend = near_t != OT_INF;
+      } else if (leaf_hits(n.first, n.count, o, d, tmin, any_hit, best)) {  // an any-hit search is done
+        finished = true;
+        break;
       }
     }
-    if (sp == 0) {
+    if (!descend && sp == 0) {
       finished = true;
-      continue;
+      break;
     }
-    --sp;
-    node = stack_node[sp];
-    enter = stack_t[sp];
+    // Cannot overflow: the host sizes the stack to the tree. Were it to, the ray is flagged.
+    if (push && sp >= OT_BVH_STACK) ot_loop_truncated = 1u;
+    node = descend ? near_node : stack_node[0];
+    enter = descend ? near_t : stack_t[0];
+    OT_DOWN_64(OT_BVH_PUSH_WORD)
+    stack_node[0] = push ? far_node : stack_node[0];
+    stack_t[0] = push ? far_t : stack_t[0];
+    OT_UP_64(OT_BVH_POP_WORD)
+    sp = push ? min(sp + 1, OT_BVH_STACK) : sp - (descend ? 0 : 1);
   }
   if (!finished) ot_loop_truncated = 1u;
   return best;

@@ -21,8 +21,15 @@ OctreeNode octree_node(uint i) { return octree_nodes[i]; }
 #endif
 
 #ifndef OT_OCTREE_STACK
-#define OT_OCTREE_STACK 24
+#define OT_OCTREE_STACK 25  // the deepest tree: depth limit 24
 #endif
+#define OT_OCTREE_STACK_WORDS 32  // the words the shift register names, OT_OCTREE_STACK of them used
+#define OT_OCTREE_CLEAR_WORD(i) stack[i] = 0u;
+// Push: word i takes word i - 1 (from the bottom up); pop: word i takes word i + 1.
+#define OT_OCTREE_PUSH_WORD(i) \
+  if (i > 0 && i < OT_OCTREE_STACK) stack[i] = push ? stack[max(i - 1, 0)] : stack[i];
+#define OT_OCTREE_POP_WORD(i) \
+  if (i + 1 < OT_OCTREE_STACK) stack[i] = resume ? stack[min(i + 1, OT_OCTREE_STACK_WORDS - 1)] : stack[i];
 
 // Entry child (the paper's first_node): the ray enters a node at t_enter, the larger of
 // its entry plane's t0 and tmin; a mid-plane crossed before that puts the child on its
@@ -93,6 +100,9 @@ bool octree_box_met(OctreeNode node, vec3 ct0, vec3 ct1, vec3 dq, uint flip, flo
 // Each step visits one child: drivers that run SIMD lanes in lock step (llvmpipe even
 // executes both sides of every branch) pay for the whole loop body per step, so the body
 // has one node load, one push and one pop, and no step only pops.
+//
+// The stack is a shift register (shift_stack.glsl) of OT_OCTREE_STACK words, the tree's
+// height + 1 (8 for the deer, 13 for the 100k dragon): a node is kept at most once per level.
 Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   Hit best = Hit(tmax, OT_NO_PRIM, vec2(0.0f));
   vec3 bmin = params.accel_min;
@@ -120,9 +130,9 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
     leaf_hits(root.first, root.count, o, d, tmin, any_hit, best);
     return best;
   }
-  uint stack[OT_OCTREE_STACK];
-  int sp = -1;
-  stack[0] = 0u;  // read (not used) by a pop that finishes
+  uint stack[OT_OCTREE_STACK_WORDS];
+  OT_UP_32(OT_OCTREE_CLEAR_WORD)
+  int sp = -1;  // the number of words in use, less one
   uint group = root.first >> 3u;
   uint depth = 0u;
   uvec3 cell = uvec3(0u);
@@ -150,13 +160,11 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
       // anyway, and pays for each variable a branch assigns.
       bool descend = node.count >= OT_OCTREE_INTERIOR && met;
       bool pop = !descend && next >= 8u;  // this node is done: resume the nearest kept one
-      if (descend && next < 8u) {  // descending keeps this node if it has more ahead
-        // Cannot overflow: the host sizes the stack to the tree. Were it to, the ray is flagged.
-        if (sp + 1 >= OT_OCTREE_STACK) ot_loop_truncated = 1u;
-        sp = min(sp + 1, OT_OCTREE_STACK - 1);
-        stack[sp] = (group << 8u) | (depth << 3u) | next;
-      }
-      uint entry = stack[max(sp, 0)];
+      bool push = descend && next < 8u;  // descending keeps this node if it has more ahead
+      // Cannot overflow: the host sizes the stack to the tree. Were it to, the ray is flagged.
+      if (push && sp + 1 >= OT_OCTREE_STACK) ot_loop_truncated = 1u;
+      uint word = (group << 8u) | (depth << 3u) | next;
+      uint entry = stack[0];
       uint kept_depth = (entry >> 3u) & 31u;
       vec3 ctm = octree_plane_t(t0, dt, 2u * child_cell + uvec3(1u), 0.5f * child_scale);
       uint first = octree_first_node(ctm, max(enter, tmin));
@@ -166,7 +174,10 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
       cell = descend ? child_cell : (resume ? cell >> (depth - kept_depth) : cell);
       c = descend ? first : (resume ? entry & 7u : next);
       depth = descend ? depth + 1u : (resume ? kept_depth : depth);
-      sp -= resume ? 1 : 0;
+      OT_DOWN_32(OT_OCTREE_PUSH_WORD)
+      stack[0] = push ? word : stack[0];
+      OT_UP_32(OT_OCTREE_POP_WORD)
+      sp = push ? min(sp + 1, OT_OCTREE_STACK - 1) : sp - (resume ? 1 : 0);
       // Front to back: beyond the closest hit everything left is farther.
       if (enter > best.t * OT_T_SLACK) {
         walking = false;
