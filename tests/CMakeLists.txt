@@ -48,6 +48,7 @@ gtest_discover_tests(octrace_fuzz_replay PROPERTIES LABELS cpu DISCOVERY_TIMEOUT
 if(NOT OCTRACE_SANITIZE)
   add_executable(octrace_gpu_tests
     gpu_fixture.cpp
+    context_test.cpp
     layout_test.cpp
     render_test.cpp
     raycast_test.cpp

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cstring>
+#include <map>
 #include <mutex>
 
 #include "core/error.h"
@@ -14,6 +15,24 @@ namespace {
 
 std::mutex g_debug_mutex;
 std::string g_debug_error;
+
+// EGL displays are per process and eglTerminate is not counted: the contexts on a display
+// count its users, and only the last one terminates it.
+std::mutex g_display_mutex;
+std::map<EGLDisplay, int> g_display_users;
+
+void add_display_user(EGLDisplay display) {
+  std::lock_guard lock(g_display_mutex);
+  ++g_display_users[display];
+}
+
+// Terminates the display unless a context still uses it.
+void release_display(EGLDisplay display, bool was_user) {
+  std::lock_guard lock(g_display_mutex);
+  auto it = g_display_users.find(display);
+  if (was_user && it != g_display_users.end() && --it->second == 0) g_display_users.erase(it);
+  if (g_display_users.find(display) == g_display_users.end()) eglTerminate(display);
+}
 
 void GLAPIENTRY on_debug_message(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message,
                                  const void*) {
@@ -143,6 +162,10 @@ double free_gpu_memory_mib(const GlInfo& info) {
 }
 
 HeadlessContext::HeadlessContext(bool debug) {
+  previous_display_ = eglGetCurrentDisplay();
+  previous_draw_ = eglGetCurrentSurface(EGL_DRAW);
+  previous_read_ = eglGetCurrentSurface(EGL_READ);
+  previous_context_ = eglGetCurrentContext();
   std::vector<std::string> tried;
   Attempt made;
   const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
@@ -158,7 +181,7 @@ HeadlessContext::HeadlessContext(bool debug) {
       return true;
     }
     tried.push_back(name + ": " + why);
-    eglTerminate(display);
+    release_display(display, false);
     return false;
   };
   bool ok = false;
@@ -189,12 +212,13 @@ HeadlessContext::HeadlessContext(bool debug) {
   display_ = made.display;
   context_ = made.context;
   surface_ = made.surface;
+  add_display_user(display_);
   try {
     info_ = query_gl_info();
   } catch (...) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
-    eglTerminate(display_);
+    release_display(display_, true);
     throw;
   }
   if (debug) enable_gl_debug_output();
@@ -204,7 +228,9 @@ HeadlessContext::~HeadlessContext() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (surface_) eglDestroySurface(display_, surface_);
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
+  release_display(display_, true);
+  if (previous_context_ != EGL_NO_CONTEXT)  // fails harmlessly if that one is gone too
+    eglMakeCurrent(previous_display_, previous_draw_, previous_read_, previous_context_);
 }
 
 }  // namespace ot::gpu

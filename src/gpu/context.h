@@ -32,6 +32,9 @@ void check_gl(const char* where);
 // Free GPU memory in MiB from NVX/ATI extensions, or -1 where the driver has neither.
 double free_gpu_memory_mib(const GlInfo& info);
 
+// Several may live at once: an EGL display is shared by the process and terminated only
+// when its last context goes, and destroying one makes the context current before it
+// current again.
 class HeadlessContext {
 public:
   explicit HeadlessContext(bool debug = false);
@@ -46,6 +49,12 @@ private:
   void* display_ = nullptr;
   void* context_ = nullptr;
   void* surface_ = nullptr;
+  // The context that was current before this one, made current again when this one goes:
+  // a second context (a test's, a tool's) then leaves the first usable.
+  void* previous_display_ = nullptr;
+  void* previous_draw_ = nullptr;
+  void* previous_read_ = nullptr;
+  void* previous_context_ = nullptr;
   GlInfo info_;
   std::string description_;
 };
