@@ -32,8 +32,9 @@ struct AccelStats {
 };
 
 // Defaults chosen by the sweeps in BENCHMARKS.md (octrace bench --sweep-octree): leaf 16
-// and depth 12 trace within 11 % of the fastest setting of the grid and build 1.4-2.4x
-// faster than leaf 8, which keeps moving the dragon under the viewer's 100 ms.
+// and depth 12 trace within 8-22 % of the fastest setting of the grid (leaf 8-10 is faster
+// on the deer) and build 1.5-2.2x faster than leaf 8-10, which keeps moving the dragon
+// under the viewer's 100 ms.
 struct OctreeParams {
   int leaf_size = 16;  // split a node holding more primitives than this...
   int max_depth = 12;  // ...while it is shallower than this
