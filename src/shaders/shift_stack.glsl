@@ -2,9 +2,9 @@
 // register: its top is word 0, a push moves every word down one place and a pop up one,
 // each word by a select. Indexed only by constants, it stays in registers; a stack indexed
 // by a per-ray counter is local memory, which SIMD drivers (Mesa's llvmpipe) store and load
-// one lane at a time (it made the octree's walk 10-25 % slower there). Drivers unroll
+// one lane at a time (in registers the octree path-traced 8-23 % faster). Drivers unroll
 // loops only up to a limit (llvmpipe: about 8 words), so the steps are written out here:
-// F(i) for i = 0 .. 31 (up) or 31 .. 0 (down), 63 .. 0 for the _64 forms. A traversal
+// F(i) for i = 0 .. 31 (up) or 31 .. 0 (down); the _64 forms go to 63. A traversal
 // guards each F by the stack size the host compiled it with (its tree's height + 1).
 
 #ifndef OT_SHIFT_STACK_GLSL
