@@ -1,8 +1,8 @@
 // BVH traversal: an explicit stack of nodes with their entry distances, the nearer child
 // first, and nodes farther than the closest hit so far skipped. The stack is a shift
-// register (shift_stack.glsl) of OT_BVH_STACK words, the tree's height + 1. Box tests use the slab
-// method with the exit distance widened by 1 + 2 gamma(3) (Ize 2013), so no grazing ray
-// misses a box it touches. Provides trace_closest and trace_any.
+// register (shift_stack.glsl) of OT_BVH_STACK words, the tree's height + 1. Box tests use
+// the slab method with the exit distance widened by 1 + 2 gamma(3) (Ize 2013), so no
+// grazing ray misses a box it touches. Provides trace_closest and trace_any.
 
 #ifndef __cplusplus
 layout(std430, binding = OT_BINDING_NODES) readonly buffer BvhNodeBuffer { BvhNode bvh_nodes[]; };
@@ -25,7 +25,8 @@ BvhNode bvh_node(uint i) { return bvh_nodes[i]; }
 #define OT_BVH_CLEAR_WORD(i) \
   stack_node[i] = 0u;          \
   stack_t[i] = OT_INF;
-// Push: word i takes word i - 1 (from the bottom up); pop: word i takes word i + 1.
+// Push: word i takes word i - 1 (from the bottom up); pop: word i takes word i + 1. max and
+// min keep a constant index inside the array where its guard is false (GLSL rejects it).
 #define OT_BVH_PUSH_WORD(i)                                                    \
   if (i > 0 && i < OT_BVH_STACK) {                                             \
     stack_node[i] = push ? stack_node[max(i - 1, 0)] : stack_node[i];         \

@@ -25,7 +25,8 @@ OctreeNode octree_node(uint i) { return octree_nodes[i]; }
 #endif
 #define OT_OCTREE_STACK_WORDS 32  // the words the shift register names, OT_OCTREE_STACK of them used
 #define OT_OCTREE_CLEAR_WORD(i) stack[i] = 0u;
-// Push: word i takes word i - 1 (from the bottom up); pop: word i takes word i + 1.
+// Push: word i takes word i - 1 (from the bottom up); pop: word i takes word i + 1. max and
+// min keep a constant index inside the array where its guard is false (GLSL rejects it).
 #define OT_OCTREE_PUSH_WORD(i) \
   if (i > 0 && i < OT_OCTREE_STACK) stack[i] = push ? stack[max(i - 1, 0)] : stack[i];
 #define OT_OCTREE_POP_WORD(i) \
