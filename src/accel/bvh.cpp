@@ -15,7 +15,8 @@ namespace ot {
 namespace {
 
 constexpr int kTaskDepth = 3;
-constexpr int kMaxDepth = 60;  // trace_bvh.glsl's stack holds 64
+constexpr int kMaxDepth = 60;
+static_assert(kMaxDepth + 1 <= OT_BVH_STACK_WORDS, "trace_bvh.glsl's stack holds height + 1 words");
 constexpr float kTraversalCost = 1.0f;
 
 struct Prim {

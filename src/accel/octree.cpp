@@ -21,6 +21,7 @@ namespace ot {
 namespace {
 
 constexpr int kTaskDepth = 2;
+static_assert(kOctreeMaxDepth + 1 <= OT_OCTREE_STACK_WORDS, "trace_octree.glsl's stack holds height + 1 words");
 // The traversal's stack words keep a child group (first / 8) in 24 bits: 2^27 nodes, less
 // a margin for the nodes that threads add after the limit is seen.
 constexpr std::size_t kMaxNodes = (std::size_t(1) << 27) - (std::size_t(1) << 16);

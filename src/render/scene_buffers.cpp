@@ -11,10 +11,6 @@ namespace {
 // rays per path stays inside llvmpipe's loop budget with the plain loop, which is faster there.
 constexpr std::uint32_t kBruteUnrollFrom = 2048;
 
-// The words trace_octree.glsl's and trace_bvh.glsl's stacks can have (OT_*_STACK_WORDS).
-constexpr std::uint32_t kOctreeStackWords = 32;
-constexpr std::uint32_t kBvhStackWords = 64;
-
 }  // namespace
 
 void SceneBuffers::upload_geometry(const GpuScene& scene) {
@@ -43,7 +39,7 @@ void SceneBuffers::upload_accel(const Accel& accel) {
   // A traversal keeps at most one node per level: height + 1 words (the kernels' shift
   // registers cost a select per word and step, so they are sized to the tree).
   std::uint32_t stack = std::max<std::uint32_t>(accel.stats.height + 1, 2);
-  std::uint32_t words = accel.kind == AccelKind::Octree ? kOctreeStackWords : kBvhStackWords;
+  std::uint32_t words = accel.kind == AccelKind::Octree ? OT_OCTREE_STACK_WORDS : OT_BVH_STACK_WORDS;
   if (accel.kind != AccelKind::None && stack > words)
     throw Error(
         fmt::format("the accelerator's height {} exceeds the kernels' stack of {} words", accel.stats.height, words));

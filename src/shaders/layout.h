@@ -45,6 +45,10 @@ using uint = std::uint32_t;
 #define OT_NO_OBJECT 0xFFFFFFFFu
 #define OT_OCTREE_INTERIOR 0xFFFFFF00u
 #define OT_BVH_INTERIOR 0xFFFFFFFFu
+// The most words the traversals' stacks have (shift_stack.glsl); a kernel uses its tree's
+// height + 1 of them, so these bound the trees' heights (static_asserts in the builds).
+#define OT_OCTREE_STACK_WORDS 32
+#define OT_BVH_STACK_WORDS 64
 
 #define OT_MAT_DIFFUSE 0u
 #define OT_MAT_MIRROR 1u

@@ -15,4 +15,7 @@
 #define OT_DOWN_32(F) OT_DOWN_8(F, 24) OT_DOWN_8(F, 16) OT_DOWN_8(F, 8) OT_DOWN_8(F, 0)
 #define OT_UP_64(F) OT_UP_32(F) OT_UP_8(F, 32) OT_UP_8(F, 40) OT_UP_8(F, 48) OT_UP_8(F, 56)
 #define OT_DOWN_64(F) OT_DOWN_8(F, 56) OT_DOWN_8(F, 48) OT_DOWN_8(F, 40) OT_DOWN_8(F, 32) OT_DOWN_32(F)
+#if OT_OCTREE_STACK_WORDS != 32 || OT_BVH_STACK_WORDS != 64
+#error "the stacks' sizes (layout.h) are the repetitions above"
+#endif
 #endif

@@ -21,7 +21,6 @@ BvhNode bvh_node(uint i) { return bvh_nodes[i]; }
 #ifndef OT_BVH_STACK
 #define OT_BVH_STACK 61  // the deepest tree: bvh.cpp's depth limit 60
 #endif
-#define OT_BVH_STACK_WORDS 64  // the words the shift register names, OT_BVH_STACK of them used
 #define OT_BVH_CLEAR_WORD(i) \
   stack_node[i] = 0u;          \
   stack_t[i] = OT_INF;

@@ -23,7 +23,6 @@ OctreeNode octree_node(uint i) { return octree_nodes[i]; }
 #ifndef OT_OCTREE_STACK
 #define OT_OCTREE_STACK 25  // the deepest tree: depth limit 24
 #endif
-#define OT_OCTREE_STACK_WORDS 32  // the words the shift register names, OT_OCTREE_STACK of them used
 #define OT_OCTREE_CLEAR_WORD(i) stack[i] = 0u;
 // Push: word i takes word i - 1 (from the bottom up); pop: word i takes word i + 1. max and
 // min keep a constant index inside the array where its guard is false (GLSL rejects it).
