@@ -30,8 +30,8 @@ void add_display_user(EGLDisplay display) {
 void release_display(EGLDisplay display, bool was_user) {
   std::lock_guard lock(g_display_mutex);
   auto it = g_display_users.find(display);
-  if (was_user && it != g_display_users.end() && --it->second == 0) g_display_users.erase(it);
-  if (g_display_users.find(display) == g_display_users.end()) eglTerminate(display);
+  if (was_user && it != g_display_users.end() && --it->second == 0) it = g_display_users.erase(it);
+  if (it == g_display_users.end()) eglTerminate(display);
 }
 
 void GLAPIENTRY on_debug_message(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* message,
@@ -225,11 +225,13 @@ HeadlessContext::HeadlessContext(bool debug) {
 }
 
 HeadlessContext::~HeadlessContext() {
-  eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  // Only a context that is current hands back to the one before it; another stays current.
+  bool current = eglGetCurrentContext() == context_;
+  if (current) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (surface_) eglDestroySurface(display_, surface_);
   eglDestroyContext(display_, context_);
   release_display(display_, true);
-  if (previous_context_ != EGL_NO_CONTEXT)  // fails harmlessly if that one is gone too
+  if (current && previous_context_ != EGL_NO_CONTEXT)  // fails harmlessly if that one is gone too
     eglMakeCurrent(previous_display_, previous_draw_, previous_read_, previous_context_);
 }
 

@@ -33,8 +33,8 @@ void check_gl(const char* where);
 double free_gpu_memory_mib(const GlInfo& info);
 
 // Several may live at once: an EGL display is shared by the process and terminated only
-// when its last context goes, and destroying one makes the context current before it
-// current again.
+// when its last context goes, and destroying the current one makes the context that was
+// current before it current again.
 class HeadlessContext {
 public:
   explicit HeadlessContext(bool debug = false);
