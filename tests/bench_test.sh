@@ -46,6 +46,8 @@ grep -q "| scene | triangles | variant | total time \[s\] | ms per frame | GPU m
   fail "table.md lacks the Table 6.2 header"
 grep -q "| 1 bunny (simplified) |" "$T/q.md" ||
   fail "bench printed no table"
+grep -q "| scene | rays | octree, GPU | octree, 1 CPU thread | BVH, GPU | BVH, 1 CPU thread |" "$T/q/table.md" ||
+  fail "table.md lacks the ray-casting speed-ups on the GPU and one CPU thread"
 
 "$PY" - "$T/q" <<'PYEOF' || fail "bench --quick output structure (above)"
 import csv, json, math, os, sys
@@ -116,8 +118,17 @@ rc = b["raycast"]
 for scene in ("bunny", "deer", "hubble", "dragon"):
     for rays in ("primary", "diffuse"):
         tracers = sorted(r["tracer"] for r in rc if r["scene"] == scene and r["rays"] == rays and r["series"] == "table")
-        need(tracers == ["bvh", "embree", "none", "octree"], f"raycast {scene} {rays}: {tracers}")
+        need(tracers == ["bvh", "bvh-cpu", "embree", "none", "none-cpu", "octree", "octree-cpu"], f"raycast {scene} {rays}: {tracers}")
 for r in rc:
+    # The CPU mirror runs the GPU's traversal code: on the same rays it agrees with the
+    # reference as the GPU does.
+    if r["tracer"].endswith("-cpu") and r["status"] == "measured" and r["agreement"] is not None:
+        g = [q for q in rc if (q["series"], q["scene"], q["rays"], q["tracer"] + "-cpu") ==
+             (r["series"], r["scene"], r["rays"], r["tracer"]) and q["agreement"] is not None]
+        need(len(g) == 1, f"raycast {r['scene']} {r['rays']} {r['tracer']}: no GPU row to compare with")
+        if len(g) == 1 and g[0]["stride"] == r["stride"]:
+            need(abs(r["agreement"] - g[0]["agreement"]) <= 1e-3,
+                 f"raycast {r['scene']} {r['rays']} {r['tracer']}: agreement {r['agreement']}, the GPU's {g[0]['agreement']}")
     need(r["status"] in ("measured", "failed"), f"raycast status {r['status']}")
     if r["status"] == "measured":
         need(pos(r["rays_per_second"]) and pos(r["count"]), "raycast: no rays/s")

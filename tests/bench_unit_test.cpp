@@ -158,6 +158,30 @@ TEST(BenchReport, MarkdownIsLaidOutLikeTable62) {
   EXPECT_NE(md.find("2. the GPU driver ended shader loops early"), std::string::npos) << md;
 }
 
+TEST(BenchReport, RayCastingSpeedUpsOnTheGpuAndOneCpuThread) {
+  BenchResults r = example();
+  auto add = [&](const char* tracer, double rate) {
+    RaycastRecord c;
+    c.series = "table";
+    c.scene = "deer";
+    c.rays = "diffuse";
+    c.tracer = tracer;
+    c.status = "measured";
+    c.count = 1000;
+    c.rays_per_second = rate;
+    r.raycast.push_back(c);
+  };
+  add("none", 100.0);
+  add("none-cpu", 10.0);
+  add("octree", 1500.0);
+  add("octree-cpu", 630.0);
+  add("bvh", 1000.0);  // no bvh-cpu row: its cell stays empty
+  std::string md = bench_markdown(r);
+  EXPECT_NE(md.find("| deer | diffuse | 15.0× | 63.0× | 10.0× | – |"), std::string::npos) << md;
+  r.raycast.erase(r.raycast.begin() + 1);  // without the CPU's brute force there is nothing to divide by
+  EXPECT_EQ(bench_markdown(r).find("octree, 1 CPU thread"), std::string::npos);
+}
+
 TEST(BenchReport, CsvHasAHeaderAndARowPerRun) {
   BenchResults r = example();
   std::string csv = runs_csv(r.runs);

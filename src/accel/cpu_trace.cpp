@@ -1,5 +1,7 @@
 #include "accel/cpu_trace.h"
 
+#include <chrono>
+
 namespace ot {
 namespace {
 
@@ -45,6 +47,16 @@ gpu::HitRecord CpuTracer::closest(const gpu::RayQuery& r) const {
 
 bool CpuTracer::any(const gpu::RayQuery& r) const {
   return std::visit([&](auto& k) { return k.trace_any(r.origin, r.dir, r.tmin, r.tmax); }, kernel_);
+}
+
+CpuCast cast_on_cpu(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& rays) {
+  CpuCast c;
+  c.prims.reserve(rays.size());
+  const auto start = std::chrono::steady_clock::now();
+  for (const gpu::RayQuery& r : rays) c.prims.push_back(tracer.closest(r).prim);
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::uint32_t prim : c.prims) c.rays_hit += prim != OT_NO_PRIM;
+  return c;
 }
 
 }  // namespace ot

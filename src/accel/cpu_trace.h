@@ -2,7 +2,9 @@
 // code of the chosen accelerator (shaders/kernels.h). Used by the equivalence tests, by
 // picking in the viewer, and as the CPU reference of `octrace raycast`.
 #pragma once
+#include <cstdint>
 #include <variant>
+#include <vector>
 
 #include "accel/accel.h"
 #include "shaders/kernels.h"
@@ -23,5 +25,14 @@ private:
   // The GLSL functions compile as non-const members; they change no state.
   mutable std::variant<glsl::BruteKernel, glsl::OctreeKernel, glsl::BvhKernel> kernel_;
 };
+
+// Closest hits of `rays` traced one after the other on this thread, timed: the CPU side
+// of the ray-casting measurements (`octrace raycast --cpu`, the bench's "-cpu" rows).
+struct CpuCast {
+  double seconds = 0.0;
+  std::uint64_t rays_hit = 0;
+  std::vector<std::uint32_t> prims;  // the primitive each ray hit (OT_NO_PRIM: none)
+};
+CpuCast cast_on_cpu(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& rays);
 
 }  // namespace ot

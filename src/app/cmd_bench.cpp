@@ -32,7 +32,8 @@ struct BenchFlags {
   std::string scene_dir;
   double budget = -1.0, scaling_budget = -1.0;
   int max_depth = -1;
-  bool no_scaling = false, no_raycast = false, no_embree = false, no_plots = false, quiet = false;
+  bool no_scaling = false, no_raycast = false, no_embree = false, no_cpu_raycast = false, no_plots = false,
+       quiet = false;
   std::size_t diffuse_rays = 0;
   int repeat = 0;
   std::vector<int> leaf_sizes, depths;
@@ -134,7 +135,8 @@ void reject_with_sweep(const CLI::App& c, std::initializer_list<const char*> nam
 }
 
 int run_sweep_command(const CLI::App& c, const BenchFlags& f) {
-  reject_with_sweep(c, {"--accels", "--no-scaling", "--no-raycast", "--no-embree", "--scaling-budget", "--max-depth"});
+  reject_with_sweep(c, {"--accels", "--no-scaling", "--no-raycast", "--no-embree", "--no-cpu-raycast",
+                        "--scaling-budget", "--max-depth"});
   bench::SweepOptions o;
   if (f.quick) bench::apply_quick(o);
   if (!f.scenes.empty()) o.scenes = f.scenes;
@@ -190,6 +192,8 @@ std::function<int()> add_bench_command(CLI::App& c) {
   c.add_flag("--no-scaling", f->no_scaling, "Leave out the scaling series");
   c.add_flag("--no-raycast", f->no_raycast, "Leave out ray casting (and Embree)");
   c.add_flag("--no-embree", f->no_embree, "Leave out the Embree reference");
+  c.add_flag("--no-cpu-raycast", f->no_cpu_raycast,
+             "Leave out ray casting on one CPU thread (the traversal's C++ mirror)");
   c.add_flag("--no-plots", f->no_plots, "Write no PNG plots (they need python3-matplotlib)");
   c.add_option("--scene-dir", f->scene_dir, "Folder of the thesis's scene files (default: found)");
   c.add_flag("--sweep-octree", f->sweep, "Measure the octree's leaf and depth limits instead");
@@ -239,6 +243,7 @@ std::function<int()> add_bench_command(CLI::App& c) {
     o.scaling = !f->no_scaling;
     o.raycast = !f->no_raycast;
     o.embree = !f->no_embree;
+    o.cpu_raycast = !f->no_cpu_raycast;
     o.plots = !f->no_plots;
     o.params = f->accel_flags.params();
     o.command = command_line();

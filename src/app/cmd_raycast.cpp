@@ -2,7 +2,6 @@
 // accelerators, without shading, and reports rays per second (traversal alone).
 #include <fmt/format.h>
 
-#include <chrono>
 #include <nlohmann/json.hpp>
 
 #include "accel/cpu_trace.h"
@@ -28,13 +27,6 @@ struct RaycastFlags {
   bool json = false;
   AccelFlags accel_flags;
 };
-
-double cpu_cast(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& rays, std::uint64_t& hits) {
-  auto start = std::chrono::steady_clock::now();
-  hits = 0;
-  for (const gpu::RayQuery& r : rays) hits += tracer.closest(r).prim != OT_NO_PRIM;
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 }  // namespace
 
@@ -82,10 +74,9 @@ std::function<int()> add_raycast_command(CLI::App& c) {
       j["build_seconds"] = accel.stats.build_seconds;
       j["accel_bytes"] = accel.stats.bytes;
       if (f->cpu) {
-        std::uint64_t hits = 0;
-        double s = cpu_cast(CpuTracer(gpu, accel), rays, hits);
-        j["cpu_rays_per_second"] = static_cast<double>(rays.size()) / s;
-        j["cpu_rays_hit"] = hits;
+        CpuCast cpu = cast_on_cpu(CpuTracer(gpu, accel), rays);
+        j["cpu_rays_per_second"] = static_cast<double>(rays.size()) / cpu.seconds;
+        j["cpu_rays_hit"] = cpu.rays_hit;
       }
       if (!f->json) {
         std::printf(

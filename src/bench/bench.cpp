@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "accel/cpu_trace.h"
 #include "accel/ray_sets.h"
 #include "bench/report.h"
 #include "bench/runner.h"
@@ -190,18 +191,57 @@ struct RaySet {
   double embree_rate = kNone;
 };
 
+// The CPU mirror traces one ray at a time on one thread, about a sixth as fast as llvmpipe
+// on this machine: brute force gets this share of the GPU's test budget, an accelerator at
+// most this many rays per set.
+constexpr double kCpuBruteShare = 1.0 / 8.0;
+constexpr std::size_t kCpuRays = std::size_t(1) << 18;
+
+// How many of the hits `prims` (of every stride-th ray of the set) are the reference's, into r.
+void compare_with_reference(const RaySet& set, const std::vector<std::uint32_t>& prims, std::size_t stride,
+                            RaycastRecord& r) {
+  std::vector<std::uint32_t> ref;
+  for (std::size_t i = 0; i < set.reference.size(); i += stride) ref.push_back(set.reference[i]);
+  r.agreement = agreement(prims, ref);
+  if (!r.note.empty()) r.note += "; ";
+  r.note += fmt::format("{:.4f} % of rays hit the same primitive as {}", r.agreement * 100.0, set.reference_name);
+}
+
+// The same rays (every stride-th) traced by the traversal's C++ mirror on one CPU thread:
+// the accelerator's gain without SIMD lanes that wait for each other.
+RaycastRecord cpu_raycast(const RaySet& set, const GpuScene& gpu, const Accel& accel, double brute_tests,
+                          RaycastRecord r) {
+  r.tracer += "-cpu";
+  const std::size_t stride = accel.kind == AccelKind::None
+                                 ? subset_stride(set.rays.size(), gpu.prim_count(), brute_tests * kCpuBruteShare)
+                                 : (set.rays.size() + kCpuRays - 1) / kCpuRays;
+  CpuCast c = cast_on_cpu(CpuTracer(gpu, accel), stride > 1 ? take_every(set.rays, stride) : set.rays);
+  r.status = "measured";
+  r.count = num(c.prims.size());
+  r.stride = num(stride);
+  r.seconds = c.seconds;
+  r.rays_per_second = c.seconds > 0.0 ? r.count / c.seconds : kNone;
+  r.rays_hit = num(c.rays_hit);
+  r.build_seconds = accel.stats.build_seconds;
+  r.bytes = num(accel.stats.bytes);
+  r.note = "the traversal's C++ mirror (the same GLSL source), one CPU thread";
+  if (stride > 1) r.note += fmt::format(", 1 ray in {} of the set", stride);
+  if (!set.reference.empty()) compare_with_reference(set, c.prims, stride, r);
+  if (has(set.embree_rate) && set.embree_rate > 0.0) r.over_embree = r.rays_per_second / set.embree_rate;
+  return r;
+}
+
 // Ray casting on one scene: Embree first (the reference where present), then each
-// accelerator on the GPU.
+// accelerator on the GPU and, with o.cpu_raycast, on one CPU thread.
 void raycast_scene(const std::string& series, const std::string& name, const Scene& scene, const GpuScene& gpu,
-                   const std::vector<AccelKind>& accels, const AccelParams& params, int width, int height,
-                   std::size_t diffuse_rays, int repeats, double brute_tests, bool want_embree, const gpu::GlInfo& gl,
+                   const std::vector<AccelKind>& accels, const BenchOptions& o, const gpu::GlInfo& gl,
                    std::vector<RaycastRecord>& out,
                    const std::function<void(double fraction, double rate, const std::string& what)>& tick) {
   std::vector<RaySet> sets(2);
   sets[0].name = "primary";
-  sets[0].rays = make_primary_rays(scene, gpu, width, height, kRaySeed);
+  sets[0].rays = make_primary_rays(scene, gpu, o.width, o.height, kRaySeed);
   sets[1].name = "diffuse";
-  sets[1].rays = make_diffuse_rays(gpu, diffuse_rays, kRaySeed);
+  sets[1].rays = make_diffuse_rays(gpu, o.diffuse_rays, kRaySeed);
   const double tris = num(gpu.triangles.size());
   auto base = [&](const RaySet& set, const std::string& tracer) {
     RaycastRecord r;
@@ -214,12 +254,12 @@ void raycast_scene(const std::string& series, const std::string& name, const Sce
   };
   const double total_work = static_cast<double>(accels.size() + 1) * sets.size();
   double done = 0.0;
-  EmbreeSide embree = make_embree(gpu, want_embree);
+  EmbreeSide embree = make_embree(gpu, o.embree);
   for (RaySet& set : sets) {
     RaycastRecord r = base(set, "embree");
 #if OCTRACE_HAVE_EMBREE
     if (embree.ref) {
-      EmbreeCast c = embree.ref->cast(set.rays, repeats);
+      EmbreeCast c = embree.ref->cast(set.rays, o.repeats);
       r.status = "measured";
       r.count = num(set.rays.size());
       r.stride = 1;
@@ -249,17 +289,18 @@ void raycast_scene(const std::string& series, const std::string& name, const Sce
     std::optional<Accel> accel;
     std::string error;
     try {
-      accel = build_accel(kind, gpu, params);
+      accel = build_accel(kind, gpu, o.params);
     } catch (const Error& e) {
       error = e.what();
     }
     for (RaySet& set : sets) {
       RaycastRecord r = base(set, accel_str(kind));
-      std::size_t stride = kind == AccelKind::None ? subset_stride(set.rays.size(), gpu.prim_count(), brute_tests) : 1;
+      std::size_t stride =
+          kind == AccelKind::None ? subset_stride(set.rays.size(), gpu.prim_count(), o.brute_tests) : 1;
       try {
         if (!accel) throw Error(error);
         std::vector<gpu::RayQuery> rays = stride > 1 ? take_every(set.rays, stride) : set.rays;
-        RaycastMeasurement m = measure_raycast(gl, gpu, *accel, rays, kind == AccelKind::None ? 1 : repeats);
+        RaycastMeasurement m = measure_raycast(gl, gpu, *accel, rays, kind == AccelKind::None ? 1 : o.repeats);
         r.status = "measured";
         r.count = num(m.count);
         r.stride = num(stride);
@@ -273,12 +314,7 @@ void raycast_scene(const std::string& series, const std::string& name, const Sce
           set.reference = m.prims;
           set.reference_name = "octree";
         } else if (!set.reference.empty()) {
-          std::vector<std::uint32_t> ref;
-          for (std::size_t i = 0; i < set.reference.size(); i += stride) ref.push_back(set.reference[i]);
-          r.agreement = agreement(m.prims, ref);
-          if (!r.note.empty()) r.note += "; ";
-          r.note +=
-              fmt::format("{:.4f} % of rays hit the same primitive as {}", r.agreement * 100.0, set.reference_name);
+          compare_with_reference(set, m.prims, stride, r);
         }
         if (has(set.embree_rate) && set.embree_rate > 0.0) r.over_embree = r.rays_per_second / set.embree_rate;
       } catch (const Error& e) {
@@ -286,6 +322,8 @@ void raycast_scene(const std::string& series, const std::string& name, const Sce
         r.note = e.what();
       }
       out.push_back(r);
+      if (o.cpu_raycast && accel)
+        out.push_back(cpu_raycast(set, gpu, *accel, o.brute_tests, base(set, accel_str(kind))));
       tick(++done / total_work, r.rays_per_second, accel_str(kind) + " " + set.name);
     }
   }
@@ -417,8 +455,7 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
       steps.begin("raycast " + bs.name);
       if (scene && !stop.load()) {
         GpuScene gpu = build_gpu_scene(*scene);
-        raycast_scene("table", bs.name, *scene, gpu, o.accels, o.params, o.width, o.height, o.diffuse_rays, o.repeats,
-                      o.brute_tests, o.embree, gl, results.raycast,
+        raycast_scene("table", bs.name, *scene, gpu, o.accels, o, gl, results.raycast,
                       [&](double f, double rate, const std::string& what) { steps.update(f, rate, what); });
       }
       steps.end();
@@ -485,8 +522,7 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
         }
         if (o.raycast && !stop.load()) {
           const std::size_t before = results.raycast.size();
-          raycast_scene("scaling", mesh.name, scene, gpu, scaling_accels, o.params, o.width, o.height, o.diffuse_rays,
-                        o.repeats, o.brute_tests, o.embree, gl, results.raycast,
+          raycast_scene("scaling", mesh.name, scene, gpu, scaling_accels, o, gl, results.raycast,
                         [&](double f, double rate, const std::string& what) {
                           steps.update(0.6 + 0.4 * f, rate, "raycast " + what);
                         });

@@ -26,6 +26,7 @@ struct BenchOptions {
   double budget_seconds = 120.0;    // per run of the table; 0: render every pass
   double scaling_budget_seconds = 30.0;
   bool scaling = true, raycast = true, embree = true, plots = true;
+  bool cpu_raycast = true;  // ray casting also on one CPU thread, by the traversal's C++ mirror
   std::size_t diffuse_rays = 1 << 20;
   int repeats = 3;
   double brute_tests = 5e8;  // brute-force ray casting: about this many ray-primitive tests

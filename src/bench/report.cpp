@@ -291,6 +291,36 @@ private:
   std::vector<std::string> notes_;
 };
 
+// The thesis's scenes' ray casting as speed-ups over brute force: on the GPU, and by the
+// traversal's C++ mirror on one CPU thread. Empty without both brute-force rows of a pair.
+std::string raycast_speedups(const std::vector<RaycastRecord>& rows) {
+  auto rate = [&](const std::string& scene, const std::string& rays, const std::string& tracer) {
+    for (const RaycastRecord& c : rows) {
+      if (c.series == "table" && c.scene == scene && c.rays == rays && c.tracer == tracer && c.status == "measured")
+        return c.rays_per_second;
+    }
+    return kNone;
+  };
+  auto ratio = [&](const std::string& scene, const std::string& rays, const std::string& tracer,
+                   const std::string& base) {
+    double a = rate(scene, rays, tracer), b = rate(scene, rays, base);
+    return has(a) && has(b) && b > 0.0 ? fmt::format("{:.1f}×", a / b) : std::string("–");
+  };
+  std::string table;
+  for (const RaycastRecord& c : rows) {
+    if (c.series != "table" || c.tracer != "none-cpu" || !has(rate(c.scene, c.rays, "none"))) continue;
+    table += fmt::format("| {} | {} | {} | {} | {} | {} |\n", c.scene, c.rays, ratio(c.scene, c.rays, "octree", "none"),
+                         ratio(c.scene, c.rays, "octree-cpu", "none-cpu"), ratio(c.scene, c.rays, "bvh", "none"),
+                         ratio(c.scene, c.rays, "bvh-cpu", "none-cpu"));
+  }
+  if (table.empty()) return "";
+  return "\nThe same as speed-ups, rays per second over brute force's on the same tracer: on the GPU, and on one "
+         "CPU thread (-cpu) by the same traversal code.\n\n"
+         "| scene | rays | octree, GPU | octree, 1 CPU thread | BVH, GPU | BVH, 1 CPU thread |\n"
+         "|---|---|---|---|---|---|\n" +
+         table;
+}
+
 }  // namespace
 
 void prepare_out_dir(const std::filesystem::path& dir) {
@@ -406,7 +436,9 @@ std::string bench_markdown(const BenchResults& r) {
         "({}×{}) and {} rays leaving random surface points in cosine-distributed directions. Rays per second count "
         "every ray cast. Embree ({}) traces the same rays on the CPU with all cores; \"vs Embree\" is the GPU's rays "
         "per second over Embree's; \"same hit\" is the share of rays whose hit primitive equals the reference's "
-        "(Embree where present, else the octree).\n\n",
+        "(Embree where present, else the octree). Tracers ending in -cpu run the traversal's C++ mirror (the very "
+        "GLSL source, compiled for the CPU) on one CPU thread, one ray after the other: what the structure buys "
+        "without SIMD lanes that wait for each other.\n\n",
         st.width, st.height, st.diffuse_rays, r.embree);
     s += "| series | scene | triangles | rays | tracer | rays cast | rays/s | vs Embree | same hit | build [ms] | "
          "bytes |\n";
@@ -426,6 +458,7 @@ std::string bench_markdown(const BenchResults& r) {
                        fixed(c.build_seconds * 1e3, 1), thousands(c.bytes));
     }
     s += rnotes.list();
+    s += raycast_speedups(r.raycast);
   }
 
   if (!r.scaling.empty()) {
