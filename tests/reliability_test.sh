@@ -173,6 +173,7 @@ number_overflow.json              error    number overflow
 deep_nesting.json                 error    nested more than
 not_an_object.json                error    expected an object
 unknown_field.json                error    lights: unknown field
+field_with_newline.json           error    field_with_newline.json:2: r\nder: unknown field
 repeated_field.json               error    camera: field given twice
 wrong_type.json                   error    render.width: expected an integer
 unknown_material.json             error    unknown material "gold"

@@ -84,6 +84,18 @@ TEST(SceneJson, UnknownFieldNamesLineAndPath) {
   EXPECT_NE(msg.find("inline-test.json:3: render.sppp: unknown field"), std::string::npos) << msg;
 }
 
+// A name from the file with control characters in it (JSON allows "\n" in keys and
+// strings; the scene fuzzer found one) is escaped: the error stays one line.
+TEST(SceneJson, NamesWithControlCharactersStayOnOneLine) {
+  std::string msg = error_of("{" + kCam + ",\n \"r\\nder\": {\"width\": 10}}");
+  EXPECT_NE(msg.find("inline-test.json:2: r\\nder: unknown field"), std::string::npos) << msg;
+  msg = error_of("{" + kCam + R"(, "materials": {"m": {}},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "go\tld\u0001"}]})");
+  EXPECT_NE(msg.find("unknown material \"go\\tld\\x01\""), std::string::npos) << msg;
+  EXPECT_EQ(Error("a\r\nb").what(), std::string("a\\r\\nb"));
+  EXPECT_EQ(Error("f\n.json", 3, "x\x7fy").what(), std::string("f\\n.json:3: x\\x7fy"));
+}
+
 TEST(SceneJson, WrongTypes) {
   EXPECT_NE(error_of("{" + kCam + R"(, "render": {"width": "wide"}})").find("render.width: expected an integer"),
             std::string::npos);

@@ -191,9 +191,9 @@ struct RaySet {
   double embree_rate = kNone;
 };
 
-// The CPU mirror traces one ray at a time on one thread, about a sixth as fast as llvmpipe
-// on this machine: brute force gets this share of the GPU's test budget, an accelerator at
-// most this many rays per set.
+// The CPU mirror traces one ray at a time on one thread; its brute force runs about an
+// eighth as fast as llvmpipe's on the development machine, so it gets that share of the
+// GPU's test budget, and an accelerator casts at most kCpuRays rays of a set.
 constexpr double kCpuBruteShare = 1.0 / 8.0;
 constexpr std::size_t kCpuRays = std::size_t(1) << 18;
 

@@ -128,6 +128,8 @@ def main():
         "deep_nesting.json": '{"camera": ' + "[" * 2000 + "]" * 2000 + "}",
         "not_an_object.json": "[1, 2, 3]",
         "unknown_field.json": '{%s,\n "objects": [], "lights": []}' % CAMERA,
+        # A key with an escaped newline (the scene fuzzer found it): the error must stay one line.
+        "field_with_newline.json": '{%s,\n "r\\nder": {"width": 64}}' % CAMERA,
         "repeated_field.json": '{%s,\n "camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]}}' % CAMERA,
         "wrong_type.json": '{%s,\n "render": {"width": "wide"}}' % CAMERA,
         "unknown_material.json": '{%s, "materials": {"m": {}},\n "objects": [{"type": "sphere", "center": [0, 0, 0], '
