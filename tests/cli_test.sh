@@ -29,6 +29,8 @@ small=(--width 32 --height 24 --spp 2 -q)
 expect_error "no command" "subcommand is required" "$O"
 expect_error "unknown flag" "--bogus" "$O" render "$S" --bogus
 expect_error "unknown command" "frobnicate" "$O" frobnicate
+expect_error "unknown command with a newline: one line" 'frob\nnicate' "$O" $'frob\nnicate'
+expect_error "flag value with a newline: one line" "--accel" "$O" render "$S" --accel $'oct\nree'
 expect_error "missing scene" "nonexistent.json: cannot open scene file" "$O" render "$T/nonexistent.json"
 printf '{\n  "camera": {"position": [0, 0, 1],\n    "look_at": [0, 0 0]}\n}\n' > "$T/bad.json"
 expect_error "malformed JSON names the line" "bad.json:3: invalid JSON" "$O" render "$T/bad.json"

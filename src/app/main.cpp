@@ -20,7 +20,8 @@ int run(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-' && !app.get_subcommand_ptr(argv[1])) {
     std::string names;
     for (const CLI::App* c : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + c->get_name();
-    std::fprintf(stderr, "octrace: error: unknown command \"%s\" (expected one of: %s)\n", argv[1], names.c_str());
+    std::fprintf(stderr, "octrace: error: unknown command \"%s\" (expected one of: %s)\n",
+                 ot::one_line(argv[1]).c_str(), names.c_str());
     return 1;
   }
   try {
@@ -32,7 +33,7 @@ int run(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "octrace: error: %s (see octrace --help)\n", e.what());
+    std::fprintf(stderr, "octrace: error: %s (see octrace --help)\n", ot::one_line(e.what()).c_str());
     return 1;
   }
   return commands.run();
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "octrace: error: out of memory\n");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "octrace: error: %s\n", e.what());
+    std::fprintf(stderr, "octrace: error: %s\n", ot::one_line(e.what()).c_str());
   }
   return 1;
 }
