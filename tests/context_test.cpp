@@ -8,12 +8,6 @@
 namespace ot {
 namespace {
 
-double sum_of(const Image& img) {
-  double sum = 0.0;
-  for (const vec3& p : img.pixels) sum += static_cast<double>(p.x + p.y + p.z);
-  return sum;
-}
-
 TEST(Context, ASecondContextLeavesTheFirstUsable) {
   Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0]},
     "render": {"width": 16, "height": 16, "max_depth": 1},
@@ -28,7 +22,7 @@ TEST(Context, ASecondContextLeavesTheFirstUsable) {
   }
   // The first context is current again and its display alive: the same render works.
   Image after = test::render(s, AccelKind::Octree, 1);
-  EXPECT_GT(sum_of(after), 0.0);
+  EXPECT_GT(test::region_stats(after, 0, 0, after.width, after.height).mean, 0.0);
   EXPECT_EQ(after.pixels, before.pixels);
 }
 
