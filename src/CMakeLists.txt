@@ -12,6 +12,7 @@ add_library(octrace_core STATIC
   accel/octree.cpp
   accel/bvh.cpp
   accel/cpu_trace.cpp
+  accel/ray_work.cpp
   accel/ray_sets.cpp
   image/image.cpp
   render/checkpoint.cpp

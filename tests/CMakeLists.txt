@@ -28,6 +28,7 @@ add_executable(octrace_cpu_tests
   octree_test.cpp
   bvh_test.cpp
   accel_equivalence_test.cpp
+  ray_work_test.cpp
   image_test.cpp
   checkpoint_test.cpp
   shader_source_test.cpp

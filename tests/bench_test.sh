@@ -48,6 +48,8 @@ grep -q "| 1 bunny (simplified) |" "$T/q.md" ||
   fail "bench printed no table"
 grep -q "| scene | rays | octree, GPU | octree, 1 CPU thread | BVH, GPU | BVH, 1 CPU thread |" "$T/q/table.md" ||
   fail "table.md lacks the ray-casting speed-ups on the GPU and one CPU thread"
+grep -q "| series | scene | rays | tracer | steps/ray | tests/ray | busy step slots | busy test slots |" "$T/q/table.md" ||
+  fail "table.md lacks the work per ray"
 
 "$PY" - "$T/q" <<'PYEOF' || fail "bench --quick output structure (above)"
 import csv, json, math, os, sys
@@ -129,6 +131,18 @@ for r in rc:
         if len(g) == 1 and g[0]["stride"] == r["stride"]:
             need(abs(r["agreement"] - g[0]["agreement"]) <= 1e-3,
                  f"raycast {r['scene']} {r['rays']} {r['tracer']}: agreement {r['agreement']}, the GPU's {g[0]['agreement']}")
+    # Work counts: brute force tests every primitive of the scene on each closest-hit ray
+    # and steps nowhere; an accelerator tests fewer, and its lanes are busy a share of the time.
+    if r["tracer"].endswith("-cpu") and r["status"] == "measured":
+        need(pos(r["work_rays"]) and r["work_rays"] <= min(r["count"], 65536), f"raycast {r['scene']} {r['tracer']}: work_rays {r['work_rays']}")
+        if r["tracer"] == "none-cpu":
+            need(r["steps_per_ray"] == 0 and r["busy_tests"] == 1 and r["tests_per_ray"] == r["triangles"],
+                 f"raycast {r['scene']} none-cpu: {r['steps_per_ray']} steps, {r['tests_per_ray']} tests per ray, busy {r['busy_tests']}")
+        else:
+            need(pos(r["steps_per_ray"]) and 0 < r["tests_per_ray"] < r["triangles"] / 4,
+                 f"raycast {r['scene']} {r['tracer']}: {r['steps_per_ray']} steps, {r['tests_per_ray']} tests per ray")
+            need(0 < r["busy_steps"] <= 1 and 0 < r["busy_tests"] <= 1,
+                 f"raycast {r['scene']} {r['tracer']}: busy {r['busy_steps']} {r['busy_tests']}")
     need(r["status"] in ("measured", "failed"), f"raycast status {r['status']}")
     if r["status"] == "measured":
         need(pos(r["rays_per_second"]) and pos(r["count"]), "raycast: no rays/s")

@@ -182,6 +182,34 @@ TEST(BenchReport, RayCastingSpeedUpsOnTheGpuAndOneCpuThread) {
   EXPECT_EQ(bench_markdown(r).find("octree, 1 CPU thread"), std::string::npos);
 }
 
+TEST(BenchReport, WorkPerRayOfTheCpuRows) {
+  BenchResults r = example();
+  auto add = [&](const char* tracer, double steps, double tests, double busy_steps, double busy_tests) {
+    RaycastRecord c;
+    c.series = "table";
+    c.scene = "deer";
+    c.rays = "diffuse";
+    c.tracer = tracer;
+    c.status = "measured";
+    c.count = 1000;
+    c.rays_per_second = 10.0;
+    c.steps_per_ray = steps;
+    c.tests_per_ray = tests;
+    c.busy_steps = busy_steps;
+    c.busy_tests = busy_tests;
+    r.raycast.push_back(c);
+  };
+  EXPECT_EQ(bench_markdown(r).find("busy step slots"), std::string::npos) << "no counted rows, no table";
+  add("none-cpu", 0.0, 1520.0, 1.0, 1.0);
+  add("octree-cpu", 4.4262, 7.8125, 0.253, 0.261);
+  std::string md = bench_markdown(r);
+  EXPECT_NE(md.find("| table | deer | diffuse | none | – | 1520.00 | – | 100 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| table | deer | diffuse | octree | 4.43 | 7.81 | 25 % | 26 % |"), std::string::npos) << md;
+  nlohmann::json j = nlohmann::json::parse(bench_json(r));
+  EXPECT_DOUBLE_EQ(j["raycast"].back()["tests_per_ray"].get<double>(), 7.8125);
+  EXPECT_NE(raycast_csv(r.raycast).find(",steps_per_ray,tests_per_ray,busy_steps,busy_tests,"), std::string::npos);
+}
+
 TEST(BenchReport, CsvHasAHeaderAndARowPerRun) {
   BenchResults r = example();
   std::string csv = runs_csv(r.runs);

@@ -66,6 +66,22 @@ for key in triangles spheres nodes leaves empty_leaves height references max_lea
 done
 "$O" stats "$S" --accel bvh > /dev/null || fail "stats --accel bvh"
 
+# Ray casting with the CPU mirror: rays per second, and the work per ray it counts (brute
+# force tests all 348 primitives of the bunny's scene, the octree far fewer).
+"$O" raycast "$S" --rays diffuse --count 4096 --accel none --accel octree --cpu --repeat 1 --json > "$T/rc.json" ||
+  fail "raycast --cpu --json"
+python3 - "$T/rc.json" <<'PY' || fail "raycast --cpu: work per ray"
+import json, sys
+r = {a["accel"]: a for a in json.load(open(sys.argv[1]))["results"]}
+assert r["none"]["tests_per_ray"] == 348 and r["none"]["steps_per_ray"] == 0, r["none"]
+o = r["octree"]
+assert o["work_rays"] == 4096 and o["lanes"] == 8, o
+assert 0 < o["tests_per_ray"] < 348 / 4 and o["steps_per_ray"] > 0, o
+assert 0 < o["busy_steps"] <= 1 and 0 < o["busy_tests"] <= 1, o
+PY
+"$O" raycast "$S" --rays diffuse --count 4096 --cpu --repeat 1 | grep -q "steps and .* tests per ray; 8-lane groups keep" ||
+  fail "raycast --cpu does not print the work per ray"
+
 # Warnings, where rendering can go on.
 "$O" render "$ROOT/scenes/cornell-empty.json" --out "$T/e.png" "${small[@]}" 2> "$T/err" || fail "empty box"
 printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}}\n' > "$T/empty.json"

@@ -1,5 +1,6 @@
 #include "accel/cpu_trace.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace ot {
@@ -36,10 +37,12 @@ CpuTracer::CpuTracer(const GpuScene& scene, const Accel& accel) : kind_(accel.ki
   }
 }
 
-gpu::HitRecord CpuTracer::closest(const gpu::RayQuery& r) const {
+gpu::HitRecord CpuTracer::closest(const gpu::RayQuery& r, RayWork* work) const {
   return std::visit(
       [&](auto& k) {
+        k.work = work;
         auto hit = k.trace_closest(r.origin, r.dir, r.tmin, r.tmax);
+        k.work = nullptr;
         return gpu::HitRecord{hit.t, hit.prim, hit.uv.x, hit.uv.y};
       },
       kernel_);
@@ -57,6 +60,21 @@ CpuCast cast_on_cpu(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& r
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::uint32_t prim : c.prims) c.rays_hit += prim != OT_NO_PRIM;
   return c;
+}
+
+WorkSummary count_work(const CpuTracer& tracer, std::span<const gpu::RayQuery> rays, int lanes, std::size_t max_rays) {
+  const auto width = static_cast<std::size_t>(std::max(lanes, 1));
+  const std::size_t groups = (rays.size() + width - 1) / width;
+  const std::size_t keep = std::max<std::size_t>(1, max_rays / width);
+  const std::size_t stride = (groups + keep - 1) / std::max<std::size_t>(keep, 1);
+  std::vector<RayWork> work;
+  for (std::size_t g = 0; g < groups; g += std::max<std::size_t>(stride, 1)) {
+    for (std::size_t i = g * width; i < std::min(rays.size(), (g + 1) * width); ++i) {
+      work.emplace_back();
+      tracer.closest(rays[i], &work.back());
+    }
+  }
+  return summarize_work(tracer.kind(), work, lanes);
 }
 
 }  // namespace ot

@@ -3,10 +3,12 @@
 // picking in the viewer, and as the CPU reference of `octrace raycast`.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <variant>
 #include <vector>
 
 #include "accel/accel.h"
+#include "accel/ray_work.h"
 #include "shaders/kernels.h"
 
 namespace ot {
@@ -16,7 +18,8 @@ public:
   // scene and accel must outlive the tracer.
   CpuTracer(const GpuScene& scene, const Accel& accel);
 
-  gpu::HitRecord closest(const gpu::RayQuery& ray) const;
+  // With `work`, the traversal's steps and tests are counted into it.
+  gpu::HitRecord closest(const gpu::RayQuery& ray, RayWork* work = nullptr) const;
   bool any(const gpu::RayQuery& ray) const;
   AccelKind kind() const { return kind_; }
 
@@ -34,5 +37,10 @@ struct CpuCast {
   std::vector<std::uint32_t> prims;  // the primitive each ray hit (OT_NO_PRIM: none)
 };
 CpuCast cast_on_cpu(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& rays);
+
+// The work of closest-hit queries (untimed: counting costs time), with the lanes'
+// occupancy in groups of `lanes` consecutive rays (accel/ray_work.h): evenly spaced groups
+// of the set, at most max_rays rays in all.
+WorkSummary count_work(const CpuTracer& tracer, std::span<const gpu::RayQuery> rays, int lanes, std::size_t max_rays);
 
 }  // namespace ot

@@ -43,7 +43,8 @@ std::function<int()> add_raycast_command(CLI::App& c) {
   c.add_option("--repeat", f->repeat, "Timed repetitions (the mean is reported)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  c.add_flag("--cpu", f->cpu, "Also trace on the CPU (the shared traversal code, one thread)");
+  c.add_flag("--cpu", f->cpu,
+             "Also trace on the CPU (the shared traversal code, one thread), and count steps and tests per ray");
   c.add_flag("--json", f->json, "Print JSON");
   add_accel_flags(c, f->accel_flags);
   return [f] {
@@ -73,10 +74,19 @@ std::function<int()> add_raycast_command(CLI::App& c) {
       j["rays_hit"] = r.rays_hit;
       j["build_seconds"] = accel.stats.build_seconds;
       j["accel_bytes"] = accel.stats.bytes;
+      WorkSummary work;
       if (f->cpu) {
-        CpuCast cpu = cast_on_cpu(CpuTracer(gpu, accel), rays);
+        CpuTracer tracer(gpu, accel);
+        CpuCast cpu = cast_on_cpu(tracer, rays);
         j["cpu_rays_per_second"] = static_cast<double>(rays.size()) / cpu.seconds;
         j["cpu_rays_hit"] = cpu.rays_hit;
+        work = count_work(tracer, rays, kWorkLanes, kWorkRays);
+        j["work_rays"] = work.rays;
+        j["steps_per_ray"] = work.steps_per_ray;
+        j["tests_per_ray"] = work.tests_per_ray;
+        j["lanes"] = work.lanes;
+        j["busy_steps"] = work.busy_steps;
+        j["busy_tests"] = work.busy_tests;
       }
       if (!f->json) {
         std::printf(
@@ -84,6 +94,12 @@ std::function<int()> add_raycast_command(CLI::App& c) {
             static_cast<double>(rays.size()) / r.seconds / 1e6, rays.size(),
             static_cast<unsigned long long>(r.rays_hit), r.seconds,
             f->cpu ? fmt::format("  cpu {:.3f} Mrays/s", j["cpu_rays_per_second"].get<double>() / 1e6).c_str() : "");
+        if (f->cpu) {
+          std::printf(
+              "        %.2f steps and %.2f tests per ray; %d-lane groups keep %.0f %% of step slots, %.0f %% of test "
+              "slots busy\n",
+              work.steps_per_ray, work.tests_per_ray, work.lanes, 100.0 * work.busy_steps, 100.0 * work.busy_tests);
+        }
       }
       out["results"].push_back(j);
     }

@@ -215,7 +215,15 @@ RaycastRecord cpu_raycast(const RaySet& set, const GpuScene& gpu, const Accel& a
   const std::size_t stride = accel.kind == AccelKind::None
                                  ? subset_stride(set.rays.size(), gpu.prim_count(), brute_tests * kCpuBruteShare)
                                  : (set.rays.size() + kCpuRays - 1) / kCpuRays;
-  CpuCast c = cast_on_cpu(CpuTracer(gpu, accel), stride > 1 ? take_every(set.rays, stride) : set.rays);
+  const std::vector<gpu::RayQuery> rays = stride > 1 ? take_every(set.rays, stride) : set.rays;
+  const CpuTracer tracer(gpu, accel);
+  CpuCast c = cast_on_cpu(tracer, rays);
+  WorkSummary w = count_work(tracer, rays, kWorkLanes, kWorkRays);
+  r.work_rays = num(w.rays);
+  r.steps_per_ray = w.steps_per_ray;
+  r.tests_per_ray = w.tests_per_ray;
+  r.busy_steps = w.busy_steps;
+  r.busy_tests = w.busy_tests;
   r.status = "measured";
   r.count = num(c.prims.size());
   r.stride = num(stride);

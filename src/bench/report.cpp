@@ -117,10 +117,11 @@ const std::vector<Column<ScalingRecord>>& scaling_columns() {
 const std::vector<Column<RaycastRecord>>& raycast_columns() {
   using R = RaycastRecord;
   static const std::vector<Column<R>> c = {
-      OT_STR(series),    OT_STR(scene),           OT_STR(rays),     OT_STR(tracer),
-      OT_STR(status),    OT_NUM(triangles),       OT_NUM(count),    OT_NUM(stride),
-      OT_NUM(seconds),   OT_NUM(rays_per_second), OT_NUM(rays_hit), OT_NUM(over_embree),
-      OT_NUM(agreement), OT_NUM(build_seconds),   OT_NUM(bytes),    OT_STR(note),
+      OT_STR(series),    OT_STR(scene),         OT_STR(rays),          OT_STR(tracer),        OT_STR(status),
+      OT_NUM(triangles), OT_NUM(count),         OT_NUM(stride),        OT_NUM(seconds),       OT_NUM(rays_per_second),
+      OT_NUM(rays_hit),  OT_NUM(over_embree),   OT_NUM(agreement),     OT_NUM(build_seconds), OT_NUM(bytes),
+      OT_NUM(work_rays), OT_NUM(steps_per_ray), OT_NUM(tests_per_ray), OT_NUM(busy_steps),    OT_NUM(busy_tests),
+      OT_STR(note),
   };
   return c;
 }
@@ -321,6 +322,30 @@ std::string raycast_speedups(const std::vector<RaycastRecord>& rows) {
          table;
 }
 
+// The -cpu rows' work per ray: what a structure saves in tests, what it costs in steps,
+// and how much of it SIMD lanes in lock step keep. Empty without counted rows.
+std::string raycast_work(const std::vector<RaycastRecord>& rows) {
+  std::string table;
+  for (const RaycastRecord& c : rows) {
+    if (c.status != "measured" || !has(c.tests_per_ray)) continue;
+    const bool steps = c.steps_per_ray > 0.0;  // brute force takes none
+    table += fmt::format("| {} | {} | {} | {} | {} | {:.2f} | {} | {:.0f} % |\n", c.series, c.scene, c.rays,
+                         c.tracer.substr(0, c.tracer.size() - (c.tracer.ends_with("-cpu") ? 4 : 0)),
+                         steps ? fmt::format("{:.2f}", c.steps_per_ray) : "–", c.tests_per_ray,
+                         steps ? fmt::format("{:.0f} %", 100.0 * c.busy_steps) : "–", 100.0 * c.busy_tests);
+  }
+  if (table.empty()) return "";
+  return "\nWork per ray, counted by the C++ mirror on groups of 8 consecutive rays spread over each set (at most "
+         "65,536 rays): node steps "
+         "(an octree child or a BVH node visited) and primitive tests, and the share of lane slots that do work "
+         "when 8 consecutive rays run in lock step, as llvmpipe's SIMD lanes run them (the octree's while-while "
+         "loop round by round, the BVH's loop node by node): the rest are lanes waiting for the slowest ray of "
+         "their group.\n\n"
+         "| series | scene | rays | tracer | steps/ray | tests/ray | busy step slots | busy test slots |\n"
+         "|---|---|---|---|---|---|---|---|\n" +
+         table;
+}
+
 }  // namespace
 
 void prepare_out_dir(const std::filesystem::path& dir) {
@@ -459,6 +484,7 @@ std::string bench_markdown(const BenchResults& r) {
     }
     s += rnotes.list();
     s += raycast_speedups(r.raycast);
+    s += raycast_work(r.raycast);
   }
 
   if (!r.scaling.empty()) {

@@ -66,6 +66,10 @@ struct RaycastRecord {
   double build_seconds = kNone, bytes = kNone;
   double agreement = kNone;    // fraction of rays hitting the same primitive as the octree
   double over_embree = kNone;  // rays per second over Embree's on the same rays
+  // Work per ray counted by the C++ mirror (the -cpu rows; accel/ray_work.h), and the share
+  // of lane slots busy in groups of 8 consecutive rays run in lock step.
+  double work_rays = kNone, steps_per_ray = kNone, tests_per_ray = kNone;
+  double busy_steps = kNone, busy_tests = kNone;
 };
 
 struct BenchSettings {

@@ -124,12 +124,14 @@ bool keep_hit(float t, vec2 uv, uint prim, OT_INOUT(Hit) best) {
 // Triangles and spheres have a test each rather than one that branches per primitive:
 // drivers that run both sides of a branch on SIMD lanes (llvmpipe) would pay for both.
 bool consider_triangle(uint i, vec3 o, vec3 d, float tmin, OT_INOUT(Hit) best) {
+  OT_WORK_TEST();
   vec2 uv = vec2(0.0f);
   float t = intersect_triangle(i, o, d, tmin, best.t, uv);
   return keep_hit(t, uv, i, best);
 }
 
 bool consider_sphere(uint i, vec3 o, vec3 d, float tmin, OT_INOUT(Hit) best) {
+  OT_WORK_TEST();
   return keep_hit(intersect_sphere(i, o, d, tmin, best.t), vec2(0.0f), params.num_triangles + i, best);
 }
 

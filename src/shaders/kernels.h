@@ -4,6 +4,7 @@
 #pragma once
 #include <span>
 
+#include "accel/ray_work.h"
 #include "shaders/glsl_cpp.h"
 #include "shaders/layout.h"
 
@@ -26,6 +27,9 @@ struct SceneKernel : Functions {
   std::span<const Triangle> triangles;
   std::span<const Sphere> spheres;
   FrameParams params{};
+  RayWork* work = nullptr;  // counts the traversal's steps and tests where set
+  void ot_work_step() { if (work) work->step(); }
+  void ot_work_test() { if (work) work->test(); }
 #include "intersect.glsl"
 #include "camera.glsl"
 };

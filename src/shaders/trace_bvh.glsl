@@ -64,6 +64,7 @@ Hit bvh_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   float enter = bvh_enter(0u, o, inv_d, tmin, best.t);
   bool finished = false;
   while (!finished) {
+    OT_WORK_STEP();
     bool push = false;     // the farther child is kept for later
     bool descend = false;  // the nearer child is next; otherwise the top of the stack
     uint near_node = 0u;

@@ -145,6 +145,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
     uint leaf_count = 0u;
     float leaf_exit = 0.0f;
     while (walking) {
+      OT_WORK_STEP();
       float child_scale = uintBitsToFloat((126u - depth) << 23u);  // 2^-(depth + 1)
       vec3 dq = dt * uintBitsToFloat((126u - OT_OCTREE_BOX_BITS - depth) << 23u);
       uvec3 child_cell = 2u * cell + uvec3((c >> 2u) & 1u, (c >> 1u) & 1u, c & 1u);

@@ -1,0 +1,144 @@
+// ray_work.cpp: a ray's work recorded in order (steps, then the tests of the leaf they led
+// to), the lock-step models of the three traversals' loops on hand-made lanes, the lanes'
+// occupancy, and the counts of the real kernels (cpu_trace.cpp's count_work): brute force
+// tests every primitive, a ray that misses the root costs nothing, and counting never
+// changes a hit.
+#include <gtest/gtest.h>
+
+#include "accel/cpu_trace.h"
+#include "accel/ray_work.h"
+#include "support/test_scenes.h"
+
+namespace ot {
+namespace {
+
+RayWork work_of(std::initializer_list<RayWork::Phase> phases) {
+  RayWork w;
+  w.phases = phases;
+  return w;
+}
+
+TEST(RayWork, StepsAfterTestsStartTheNextPhase) {
+  RayWork w;
+  w.step();
+  w.step();
+  w.test();
+  w.test();
+  w.test();
+  w.step();
+  w.test();
+  w.step();
+  ASSERT_EQ(w.phases.size(), 3u);
+  EXPECT_EQ(w.phases[0].steps, 2u);
+  EXPECT_EQ(w.phases[0].tests, 3u);
+  EXPECT_EQ(w.phases[1].steps, 1u);
+  EXPECT_EQ(w.phases[1].tests, 1u);
+  EXPECT_EQ(w.phases[2].steps, 1u);
+  EXPECT_EQ(w.phases[2].tests, 0u);
+  EXPECT_EQ(w.steps(), 4u);
+  EXPECT_EQ(w.tests(), 4u);
+  RayWork brute;
+  brute.test();
+  brute.test();
+  ASSERT_EQ(brute.phases.size(), 1u);
+  EXPECT_EQ(brute.phases[0].steps, 0u);
+  EXPECT_EQ(brute.phases[0].tests, 2u);
+}
+
+TEST(RayWork, OctreeLanesWaitRoundByRound) {
+  // Round 0: walks of 2 and 4 steps, leaves of 3 and 1 tests; round 1: one lane walks on.
+  std::vector<RayWork> lanes{work_of({{2, 3}, {1, 0}}), work_of({{4, 1}})};
+  LockstepWork w = lockstep_work(AccelKind::Octree, lanes);
+  EXPECT_EQ(w.steps, 5u);
+  EXPECT_EQ(w.tests, 3u);
+}
+
+TEST(RayWork, BvhLanesWaitVisitByVisit) {
+  // Lane 0 tests 2 primitives at its 3rd visit and 4 at its 5th; lane 1 tests 5 at its 3rd.
+  std::vector<RayWork> lanes{work_of({{3, 2}, {2, 4}}), work_of({{3, 5}})};
+  LockstepWork w = lockstep_work(AccelKind::Bvh, lanes);
+  EXPECT_EQ(w.steps, 5u);
+  EXPECT_EQ(w.tests, 5u + 4u);
+  std::vector<RayWork> brute{work_of({{0, 10}}), work_of({{0, 4}})};
+  w = lockstep_work(AccelKind::None, brute);
+  EXPECT_EQ(w.steps, 0u);
+  EXPECT_EQ(w.tests, 10u);
+}
+
+TEST(RayWork, BusyLanesAreWorkOverLaneSlots) {
+  // Groups of 2: {1 step 1 test, 3 steps 1 test} runs 3 + 1 iterations on 2 lanes, the
+  // short last group {1, 1} 1 + 1 on its one lane.
+  std::vector<RayWork> rays{work_of({{1, 1}}), work_of({{3, 1}}), work_of({{1, 1}})};
+  WorkSummary s = summarize_work(AccelKind::Octree, rays, 2);
+  EXPECT_EQ(s.rays, 3u);
+  EXPECT_EQ(s.lanes, 2);
+  EXPECT_DOUBLE_EQ(s.steps_per_ray, 5.0 / 3.0);
+  EXPECT_DOUBLE_EQ(s.tests_per_ray, 1.0);
+  EXPECT_DOUBLE_EQ(s.busy_steps, 5.0 / 7.0);
+  EXPECT_DOUBLE_EQ(s.busy_tests, 1.0);
+  WorkSummary alone = summarize_work(AccelKind::Octree, rays, 1);
+  EXPECT_DOUBLE_EQ(alone.busy_steps, 1.0);
+  EXPECT_DOUBLE_EQ(alone.busy_tests, 1.0);
+  EXPECT_EQ(summarize_work(AccelKind::Octree, {}, 8).rays, 0u);
+}
+
+Scene small_scene() {
+  return test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+    "materials": {"plain": {}},
+    "objects": [
+      {"type": "quad", "origin": [-1, -1, 0.3], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0], "material": "plain"},
+      {"type": "quad", "origin": [-1, -1, -1], "edge_u": [2, 0, 0], "edge_v": [0, 0, 2], "material": "plain"},
+      {"type": "sphere", "center": [0.5, 0.5, 0.5], "radius": 0.25, "material": "plain"},
+      {"type": "sphere", "center": [-0.5, -0.5, 0.5], "radius": 0.25, "material": "plain"}]})");
+}
+
+TEST(RayWork, KernelsCountWhatTheyTest) {
+  GpuScene gpu = build_gpu_scene(small_scene());
+  const std::uint32_t prims = gpu.prim_count();  // 4 triangles and 2 spheres
+  ASSERT_EQ(prims, 6u);
+  AccelParams params;
+  params.octree.leaf_size = 1;
+  params.bvh.leaf_size = 1;
+  std::vector<gpu::RayQuery> rays = test::random_rays(build_accel(AccelKind::Octree, gpu, params).bounds, 2000, 7);
+  for (AccelKind kind : {AccelKind::None, AccelKind::Octree, AccelKind::Bvh}) {
+    Accel accel = build_accel(kind, gpu, params);
+    CpuTracer tracer(gpu, accel);
+    std::vector<RayWork> work(rays.size());
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      gpu::HitRecord plain = tracer.closest(rays[i]);
+      gpu::HitRecord counted = tracer.closest(rays[i], &work[i]);
+      ASSERT_EQ(plain.prim, counted.prim) << accel_name(kind) << " ray " << i;
+      ASSERT_EQ(plain.t, counted.t) << accel_name(kind) << " ray " << i;
+      if (kind == AccelKind::None) {
+        EXPECT_EQ(work[i].tests(), prims) << "brute force tests every primitive";
+        EXPECT_EQ(work[i].steps(), 0u);
+      }
+    }
+    WorkSummary s = count_work(tracer, rays, 8, rays.size());
+    EXPECT_EQ(s.rays, rays.size());
+    // A sample: whole groups of 8, spread over the set (2000 rays: every 3rd of 250 groups).
+    WorkSummary sample = count_work(tracer, rays, 8, 800);
+    EXPECT_EQ(sample.rays, 84u * 8u);
+    EXPECT_DOUBLE_EQ(s.tests_per_ray, summarize_work(kind, work, 8).tests_per_ray);
+    if (kind == AccelKind::None) continue;
+    EXPECT_GT(s.steps_per_ray, 0.0) << accel_name(kind);
+    EXPECT_LT(s.tests_per_ray, static_cast<double>(prims)) << accel_name(kind) << " tests less than brute force";
+    EXPECT_GT(s.busy_steps, 0.0);
+    EXPECT_LE(s.busy_steps, 1.0);
+    EXPECT_GT(s.busy_tests, 0.0);
+    EXPECT_LE(s.busy_tests, 1.0);
+  }
+}
+
+TEST(RayWork, ARayMissingTheOctreeCostsNothing) {
+  GpuScene gpu = build_gpu_scene(small_scene());
+  Accel octree = build_accel(AccelKind::Octree, gpu);
+  CpuTracer tracer(gpu, octree);
+  RayWork w;
+  gpu::RayQuery away{vec3(0.0f, 0.0f, 10.0f), 0.0f, vec3(0.0f, 0.0f, 1.0f), kInf};
+  EXPECT_EQ(tracer.closest(away, &w).prim, OT_NO_PRIM);
+  EXPECT_TRUE(w.phases.empty());
+}
+
+}  // namespace
+}  // namespace ot
