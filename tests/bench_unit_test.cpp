@@ -158,19 +158,22 @@ TEST(BenchReport, MarkdownIsLaidOutLikeTable62) {
   EXPECT_NE(md.find("2. the GPU driver ended shader loops early"), std::string::npos) << md;
 }
 
+// A measured ray-casting row of the deer's diffuse rays.
+RaycastRecord deer_diffuse_row(const char* tracer, double rays_per_second) {
+  RaycastRecord c;
+  c.series = "table";
+  c.scene = "deer";
+  c.rays = "diffuse";
+  c.tracer = tracer;
+  c.status = "measured";
+  c.count = 1000;
+  c.rays_per_second = rays_per_second;
+  return c;
+}
+
 TEST(BenchReport, RayCastingSpeedUpsOnTheGpuAndOneCpuThread) {
   BenchResults r = example();
-  auto add = [&](const char* tracer, double rate) {
-    RaycastRecord c;
-    c.series = "table";
-    c.scene = "deer";
-    c.rays = "diffuse";
-    c.tracer = tracer;
-    c.status = "measured";
-    c.count = 1000;
-    c.rays_per_second = rate;
-    r.raycast.push_back(c);
-  };
+  auto add = [&](const char* tracer, double rate) { r.raycast.push_back(deer_diffuse_row(tracer, rate)); };
   add("none", 100.0);
   add("none-cpu", 10.0);
   add("octree", 1500.0);
@@ -185,14 +188,7 @@ TEST(BenchReport, RayCastingSpeedUpsOnTheGpuAndOneCpuThread) {
 TEST(BenchReport, WorkPerRayOfTheCpuRows) {
   BenchResults r = example();
   auto add = [&](const char* tracer, double steps, double tests, double busy_steps, double busy_tests) {
-    RaycastRecord c;
-    c.series = "table";
-    c.scene = "deer";
-    c.rays = "diffuse";
-    c.tracer = tracer;
-    c.status = "measured";
-    c.count = 1000;
-    c.rays_per_second = 10.0;
+    RaycastRecord c = deer_diffuse_row(tracer, 10.0);
     c.steps_per_ray = steps;
     c.tests_per_ray = tests;
     c.busy_steps = busy_steps;
