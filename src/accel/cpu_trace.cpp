@@ -6,46 +6,48 @@
 namespace ot {
 namespace {
 
-void bind_scene(glsl::SceneKernel& k, const GpuScene& scene, const Accel& accel) {
+template <class Kernel>
+Kernel bind(const GpuScene& scene, const Accel& accel) {
+  Kernel k;
   k.triangles = scene.triangles;
   k.spheres = scene.spheres;
   k.params.num_triangles = static_cast<std::uint32_t>(scene.triangles.size());
   k.params.num_spheres = static_cast<std::uint32_t>(scene.spheres.size());
   k.params.accel_min = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.min;
   k.params.accel_max = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.max;
+  if constexpr (requires { k.octree_nodes; }) k.octree_nodes = accel.octree_nodes;
+  if constexpr (requires { k.bvh_nodes; }) k.bvh_nodes = accel.bvh_nodes;
+  if constexpr (requires { k.prim_indices; }) k.prim_indices = accel.prim_indices;
+  return k;
 }
 
 }  // namespace
 
 CpuTracer::CpuTracer(const GpuScene& scene, const Accel& accel) : kind_(accel.kind) {
   if (accel.kind == AccelKind::Octree) {
-    glsl::OctreeKernel k;
-    bind_scene(k, scene, accel);
-    k.octree_nodes = accel.octree_nodes;
-    k.prim_indices = accel.prim_indices;
-    kernel_ = k;
+    kernel_ = bind<glsl::OctreeKernel>(scene, accel);
+    counting_ = bind<glsl::CountingOctreeKernel>(scene, accel);
   } else if (accel.kind == AccelKind::Bvh) {
-    glsl::BvhKernel k;
-    bind_scene(k, scene, accel);
-    k.bvh_nodes = accel.bvh_nodes;
-    k.prim_indices = accel.prim_indices;
-    kernel_ = k;
+    kernel_ = bind<glsl::BvhKernel>(scene, accel);
+    counting_ = bind<glsl::CountingBvhKernel>(scene, accel);
   } else {
-    glsl::BruteKernel k;
-    bind_scene(k, scene, accel);
-    kernel_ = k;
+    kernel_ = bind<glsl::BruteKernel>(scene, accel);
+    counting_ = bind<glsl::CountingBruteKernel>(scene, accel);
   }
 }
 
 gpu::HitRecord CpuTracer::closest(const gpu::RayQuery& r, RayWork* work) const {
+  auto trace = [&](auto& k) {
+    auto hit = k.trace_closest(r.origin, r.dir, r.tmin, r.tmax);
+    return gpu::HitRecord{hit.t, hit.prim, hit.uv.x, hit.uv.y};
+  };
+  if (!work) return std::visit(trace, kernel_);
   return std::visit(
       [&](auto& k) {
         k.work = work;
-        auto hit = k.trace_closest(r.origin, r.dir, r.tmin, r.tmax);
-        k.work = nullptr;
-        return gpu::HitRecord{hit.t, hit.prim, hit.uv.x, hit.uv.y};
+        return trace(k);
       },
-      kernel_);
+      counting_);
 }
 
 bool CpuTracer::any(const gpu::RayQuery& r) const {

@@ -27,6 +27,8 @@ private:
   AccelKind kind_;
   // The GLSL functions compile as non-const members; they change no state.
   mutable std::variant<glsl::BruteKernel, glsl::OctreeKernel, glsl::BvhKernel> kernel_;
+  // The same code with its work hooks counting (kernels.h), for closest(ray, work).
+  mutable std::variant<glsl::CountingBruteKernel, glsl::CountingOctreeKernel, glsl::CountingBvhKernel> counting_;
 };
 
 // Closest hits of `rays` traced one after the other on this thread, timed: the CPU side

@@ -14,6 +14,3 @@ using uint = std::uint32_t;
 #define OT_OUT(T) T&
 #define OT_INOUT(T) T&
 #define OT_PRECISE  // C++ never contracts here: octrace builds with -ffp-contract=off
-// Work counters (accel/ray_work.h): a mirror given a RayWork counts into it.
-#define OT_WORK_STEP() ot_work_step()
-#define OT_WORK_TEST() ot_work_test()

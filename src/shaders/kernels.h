@@ -22,37 +22,22 @@ struct Functions {
 #include "bsdf.glsl"
 };
 
-// Intersection over the scene arrays, and camera rays.
-struct SceneKernel : Functions {
-  std::span<const Triangle> triangles;
-  std::span<const Sphere> spheres;
-  FrameParams params{};
-  RayWork* work = nullptr;  // counts the traversal's steps and tests where set
-  void ot_work_step() { if (work) work->step(); }
-  void ot_work_test() { if (work) work->test(); }
-#include "intersect.glsl"
-#include "camera.glsl"
-};
-
-struct BruteKernel : SceneKernel {
-#include "trace_brute.glsl"
-};
-
-struct OctreeKernel : SceneKernel {
-  std::span<const OctreeNode> octree_nodes;
-  std::span<const uint> prim_indices;
-#include "leaf.glsl"
-#include "shift_stack.glsl"
-#include "trace_octree.glsl"
-};
-
-struct BvhKernel : SceneKernel {
-  std::span<const BvhNode> bvh_nodes;
-  std::span<const uint> prim_indices;
-#include "leaf.glsl"
-#include "shift_stack.glsl"
-#include "trace_bvh.glsl"
-};
+// The kernels, twice: as the GPU runs them, and (Counting...) counting each ray's work
+// into a RayWork (accel/ray_work.h) through the OT_WORK_ hooks, which are empty in GLSL.
+#define OT_KERNEL(name) name
+#define OT_WORK_STEP()
+#define OT_WORK_TEST()
+#include "shaders/kernel_structs.h"
+#undef OT_KERNEL
+#undef OT_WORK_STEP
+#undef OT_WORK_TEST
+#define OT_KERNEL(name) Counting##name
+#define OT_WORK_STEP() work->step()
+#define OT_WORK_TEST() work->test()
+#include "shaders/kernel_structs.h"
+#undef OT_KERNEL
+#undef OT_WORK_STEP
+#undef OT_WORK_TEST
 
 }  // namespace ot::glsl
 // clang-format on

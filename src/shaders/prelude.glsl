@@ -4,7 +4,7 @@
 #define OT_OUT(T) out T
 #define OT_INOUT(T) inout T
 #define OT_PRECISE precise
-// Work counters: only the C++ mirrors count (glsl_cpp.h, accel/ray_work.h).
+// Work counters: only the C++ mirrors count (kernels.h, accel/ray_work.h).
 #define OT_WORK_STEP()
 #define OT_WORK_TEST()
 #endif
