@@ -134,7 +134,7 @@ for r in rc:
     # Work counts: brute force tests every primitive of the scene on each closest-hit ray
     # and steps nowhere; an accelerator tests fewer, and its lanes are busy a share of the time.
     if r["tracer"].endswith("-cpu") and r["status"] == "measured":
-        need(pos(r["work_rays"]) and r["work_rays"] <= min(r["count"], 65536), f"raycast {r['scene']} {r['tracer']}: work_rays {r['work_rays']}")
+        need(pos(r["work_rays"]) and r["work_rays"] <= 65536, f"raycast {r['scene']} {r['tracer']}: work_rays {r['work_rays']}")
         if r["tracer"] == "none-cpu":
             need(r["steps_per_ray"] == 0 and r["busy_tests"] == 1 and r["tests_per_ray"] == r["triangles"],
                  f"raycast {r['scene']} none-cpu: {r['steps_per_ray']} steps, {r['tests_per_ray']} tests per ray, busy {r['busy_tests']}")

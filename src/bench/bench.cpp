@@ -218,7 +218,11 @@ RaycastRecord cpu_raycast(const RaySet& set, const GpuScene& gpu, const Accel& a
   const std::vector<gpu::RayQuery> rays = stride > 1 ? take_every(set.rays, stride) : set.rays;
   const CpuTracer tracer(gpu, accel);
   CpuCast c = cast_on_cpu(tracer, rays);
-  WorkSummary w = count_work(tracer, rays, kWorkLanes, kWorkRays);
+  // Work is counted on the set's own groups of consecutive rays, as the GPU's lanes take
+  // them (every stride-th ray would group rays that are no neighbours); brute force, whose
+  // tests do not depend on the grouping, on the rays it cast here.
+  WorkSummary w =
+      count_work(tracer, accel.kind == AccelKind::None ? std::span(rays) : std::span(set.rays), kWorkLanes, kWorkRays);
   r.work_rays = num(w.rays);
   r.steps_per_ray = w.steps_per_ray;
   r.tests_per_ray = w.tests_per_ray;
