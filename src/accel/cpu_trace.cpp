@@ -67,10 +67,10 @@ CpuCast cast_on_cpu(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& r
 WorkSummary count_work(const CpuTracer& tracer, std::span<const gpu::RayQuery> rays, int lanes, std::size_t max_rays) {
   const auto width = static_cast<std::size_t>(std::max(lanes, 1));
   const std::size_t groups = (rays.size() + width - 1) / width;
-  const std::size_t keep = std::max<std::size_t>(1, max_rays / width);
-  const std::size_t stride = (groups + keep - 1) / std::max<std::size_t>(keep, 1);
+  const std::size_t keep = std::max<std::size_t>(1, max_rays / width);  // groups counted
+  const std::size_t stride = std::max<std::size_t>(1, (groups + keep - 1) / keep);
   std::vector<RayWork> work;
-  for (std::size_t g = 0; g < groups; g += std::max<std::size_t>(stride, 1)) {
+  for (std::size_t g = 0; g < groups; g += stride) {
     for (std::size_t i = g * width; i < std::min(rays.size(), (g + 1) * width); ++i) {
       work.emplace_back();
       tracer.closest(rays[i], &work.back());

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "accel/accel.h"
+#include "accel/ray_work.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 
@@ -335,12 +336,13 @@ std::string raycast_work(const std::vector<RaycastRecord>& rows) {
                          steps ? fmt::format("{:.0f} %", 100.0 * c.busy_steps) : "–", 100.0 * c.busy_tests);
   }
   if (table.empty()) return "";
-  return "\nWork per ray, counted by the C++ mirror on groups of 8 consecutive rays spread over each set (at most "
-         "65,536 rays): node steps "
-         "(an octree child or a BVH node visited) and primitive tests, and the share of lane slots that do work "
-         "when 8 consecutive rays run in lock step, as llvmpipe's SIMD lanes run them (the octree's while-while "
-         "loop round by round, the BVH's loop node by node): the rest are lanes waiting for the slowest ray of "
-         "their group.\n\n"
+  return fmt::format(
+             "\nWork per ray, counted by the C++ mirror on groups of {0} consecutive rays spread over each "
+             "set (at most {1} rays): node steps (an octree child or a BVH node visited) and primitive tests, "
+             "and the share of lane slots that do work when {0} consecutive rays run in lock step, as "
+             "llvmpipe's SIMD lanes run them (the octree's while-while loop round by round, the BVH's loop "
+             "node by node): the rest are lanes waiting for the slowest ray of their group.\n\n",
+             kWorkLanes, thousands(static_cast<double>(kWorkRays))) +
          "| series | scene | rays | tracer | steps/ray | tests/ray | busy step slots | busy test slots |\n"
          "|---|---|---|---|---|---|---|---|\n" +
          table;
