@@ -68,12 +68,12 @@ TEST(Bvh, EmptyScene) {
   EXPECT_EQ(a.bvh_nodes[0].count, 0u);
 }
 
-TEST(Bvh, CoincidentCentroidsStillSplit) {
-  // 100 copies of one triangle: no SAH split exists, the build halves by order.
+// A scene of one mesh: the triangle (0,0,0), (0,1,0), (0,0,1) moved by each offset.
+GpuScene shifted_triangles(const std::vector<vec3>& offsets) {
   auto mesh = std::make_shared<Mesh>();
-  for (int i = 0; i < 100; ++i) {
+  for (vec3 off : offsets) {
     auto b = static_cast<std::uint32_t>(mesh->positions.size());
-    mesh->positions.insert(mesh->positions.end(), {vec3(0, 0, 0), vec3(1, 0, 0), vec3(0, 1, 0)});
+    mesh->positions.insert(mesh->positions.end(), {off, off + vec3(0, 1, 0), off + vec3(0, 0, 1)});
     mesh->faces.emplace_back(b, b + 1, b + 2);
     mesh->face_material.push_back(0);
   }
@@ -86,9 +86,26 @@ TEST(Bvh, CoincidentCentroidsStillSplit) {
   o.material = 0;
   s.objects.push_back(o);
   s.build_world();
-  Accel a = build_bvh(build_gpu_scene(s), {4, 16, 0});
+  return build_gpu_scene(s);
+}
+
+TEST(Bvh, CoincidentCentroidsStillSplit) {
+  // 100 copies of one triangle: no SAH split exists, the build halves by order.
+  Accel a = build_bvh(shifted_triangles(std::vector<vec3>(100, vec3(0.0f))), {4, 16, 0});
   EXPECT_LE(a.stats.max_leaf, 4u);
   EXPECT_EQ(a.stats.references, 100u);
+}
+
+TEST(Bvh, TinyAndHugeCentroidExtents) {
+  // Centroids 1e-39 apart (bins / extent would overflow to inf) and 3e38 apart (the extent
+  // itself overflows): every primitive still lands in exactly one leaf.
+  std::vector<vec3> tiny, huge;
+  for (int i = 0; i < 40; ++i) {
+    tiny.push_back(vec3(i % 2 == 0 ? 0.0f : 1e-39f, 0.0f, 0.0f));
+    huge.push_back(vec3(i % 2 == 0 ? -1.5e38f : 1.5e38f, static_cast<float>(i), 0.0f));
+  }
+  check_bvh(shifted_triangles(tiny), {});
+  check_bvh(shifted_triangles(huge), {});
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
-// checkpoint.cpp: round trip, damage detection, and merging by sample weight.
+// checkpoint.cpp: round trip, damage detection, merging by sample weight, merged
+// checkpoints that keep their seeds, version-01 files, and the scene hash.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
 #include "render/checkpoint.h"
+#include "scene/scene.h"
 
 namespace ot {
 namespace {
@@ -18,7 +21,7 @@ Checkpoint sample(std::uint32_t seed, std::uint32_t spp, float value) {
   c.height = 3;
   c.spp = spp;
   c.max_depth = 5;
-  c.seed = seed;
+  c.seeds = {seed};
   c.scene_hash = hash_text("scene");
   c.rays = 100 * spp;
   c.rays_hit = 90 * spp;
@@ -33,7 +36,7 @@ TEST(Checkpoint, RoundTrip) {
   Checkpoint back = read_checkpoint(temp("octrace-test.ckpt"));
   EXPECT_EQ(back.width, 4u);
   EXPECT_EQ(back.spp, 10u);
-  EXPECT_EQ(back.seed, 3u);
+  EXPECT_EQ(back.seeds, std::vector<std::uint32_t>{3u});
   EXPECT_EQ(back.scene_hash, c.scene_hash);
   EXPECT_EQ(back.rays, 1000u);
   EXPECT_EQ(back.accum, c.accum);
@@ -75,6 +78,68 @@ TEST(Checkpoint, MergeRefusesMismatches) {
   for (const Checkpoint& bad : {same_seed, other_size, other_scene, other_depth}) {
     EXPECT_THROW(merge_checkpoints({a, bad}, {"a", "bad"}), Error);
   }
+}
+
+TEST(Checkpoint, MergedCheckpointKeepsEverySeed) {
+  // a + b merged, written and read back, refuses b again (its samples would count twice)
+  // and takes c.
+  auto file = temp("octrace-merged.ckpt");
+  Checkpoint a = sample(1, 2, 1.0f), b = sample(2, 3, 1.0f), c = sample(3, 4, 1.0f);
+  write_checkpoint(file, merge_checkpoints({a, b}, {"a", "b"}));
+  Checkpoint ab = read_checkpoint(file);
+  EXPECT_EQ(ab.seeds, (std::vector<std::uint32_t>{1u, 2u}));
+  EXPECT_EQ(ab.spp, 5u);
+  try {
+    merge_checkpoints({ab, b}, {"ab", "b"});
+    ADD_FAILURE() << "a seed merged twice";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("b: repeats seed 2 of ab"), std::string::npos) << e.what();
+  }
+  Checkpoint abc = merge_checkpoints({ab, c}, {"ab", "c"});
+  EXPECT_EQ(abc.seeds, (std::vector<std::uint32_t>{1u, 2u, 3u}));
+  EXPECT_EQ(abc.spp, 9u);
+}
+
+TEST(Checkpoint, ReadsVersionOne) {
+  // Version 01 (one seed, no seed list): header, accumulation, FNV-1a over both.
+  Checkpoint c = sample(7, 2, 0.5f);
+  std::string bytes(8 + 6 * 4 + 4 * 8 + 8, '\0');
+  std::memcpy(bytes.data(), "OTCKPT01", 8);
+  const std::uint32_t words[6] = {c.width, c.height, c.spp, c.max_depth, 7u, 0u};
+  const std::uint64_t longs[4] = {c.scene_hash, c.rays, c.rays_hit, c.bad_samples};
+  std::memcpy(bytes.data() + 8, words, sizeof(words));
+  std::memcpy(bytes.data() + 32, longs, sizeof(longs));
+  std::memcpy(bytes.data() + 64, &c.seconds, sizeof(c.seconds));
+  bytes.append(reinterpret_cast<const char*>(c.accum.data()), c.accum.size() * sizeof(vec4));
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : bytes) h = (h ^ ch) * 1099511628211ull;
+  bytes.append(reinterpret_cast<const char*>(&h), sizeof(h));
+  auto file = temp("octrace-v1.ckpt");
+  std::ofstream(file, std::ios::binary) << bytes;
+  Checkpoint back = read_checkpoint(file);
+  EXPECT_EQ(back.seeds, std::vector<std::uint32_t>{7u});
+  EXPECT_EQ(back.spp, 2u);
+  EXPECT_EQ(back.accum, c.accum);
+}
+
+TEST(Checkpoint, SceneHashCoversTheMeshes) {
+  auto mesh = std::make_shared<Mesh>();
+  mesh->positions = {vec3(0, 0, 0), vec3(1, 0, 0), vec3(0, 1, 0)};
+  mesh->faces = {glm::uvec3(0, 1, 2)};
+  mesh->face_material = {0};
+  mesh->materials = {MeshMaterial{}};
+  Scene s;
+  Object o;
+  o.kind = Object::Kind::Mesh;
+  o.mesh = mesh;
+  s.objects.push_back(o);
+  const std::uint64_t before = hash_scene("text", s);
+  EXPECT_EQ(hash_scene("text", s), before);
+  EXPECT_NE(hash_scene("other text", s), before);
+  auto moved = std::make_shared<Mesh>(*mesh);
+  moved->positions[2].y = 2.0f;
+  s.objects[0].mesh = moved;
+  EXPECT_NE(hash_scene("text", s), before);
 }
 
 }  // namespace

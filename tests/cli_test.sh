@@ -28,7 +28,9 @@ small=(--width 32 --height 24 --spp 2 -q)
 # Flags and files.
 expect_error "no command" "subcommand is required" "$O"
 expect_error "unknown flag" "--bogus" "$O" render "$S" --bogus
-expect_error "unknown command" "frobnicate" "$O" frobnicate
+expect_error "unknown command" 'unknown command "frobnicate" (expected one of: render' "$O" frobnicate
+expect_error "bench budget NaN" "--budget: must be a number" "$O" bench --budget nan
+expect_error "bench scaling budget NaN" "--scaling-budget: must be a number" "$O" bench --scaling-budget nan
 expect_error "unknown command with a newline: one line" 'frob\nnicate' "$O" $'frob\nnicate'
 expect_error "flag value with a newline: one line" "--accel" "$O" render "$S" --accel $'oct\nree'
 expect_error "missing scene" "nonexistent.json: cannot open scene file" "$O" render "$T/nonexistent.json"
@@ -87,6 +89,9 @@ PY
 printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}}\n' > "$T/empty.json"
 "$O" render "$T/empty.json" --out "$T/e2.png" "${small[@]}" 2> "$T/err" || fail "empty scene must render"
 grep -q "no objects" "$T/err" || fail "empty scene: no warning ($(cat "$T/err"))"
+expect_error "diffuse rays of a scene without surfaces" "has no surface" "$O" raycast "$T/empty.json" --rays diffuse
+"$O" bench --quick --scenes "$T/empty.json" --accels octree --no-scaling --no-raycast --no-plots -q --out "$T/bench-empty" \
+  && grep -q "empty.json: has no triangles or spheres to measure" "$T/bench-empty/table.md" || fail "bench of an empty scene"
 printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 10]}, "materials": {"m": {}},\n "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}]}\n' > "$T/away.json"
 "$O" render "$T/away.json" --out "$T/a.png" --max-depth 0 "${small[@]}" 2> "$T/err" || fail "camera looking away must render"
 grep -q "no ray hit anything" "$T/err" || fail "camera looking away: no warning ($(cat "$T/err"))"
@@ -115,6 +120,8 @@ grep -q "\"spp\": $((done_spp + 2))" "$T/res.json" || fail "resumed render did n
 "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/merged.png" 2> /dev/null || fail "merge"
 [ -s "$T/merged.png" ] || fail "merge wrote nothing"
 expect_error "merge of the same seed" "repeats seed" "$O" merge "$T/m1.pfm.ckpt" "$T/m1.pfm.ckpt" --out "$T/x.png"
+"$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/m12.png" --checkpoint "$T/m12.ckpt" 2> /dev/null || fail "merge to a checkpoint"
+expect_error "merge of a merged seed again" "repeats seed 2 of" "$O" merge "$T/m12.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png"
 "$O" render "$S" --seed 3 --width 16 --height 16 --spp 1 -q --out "$T/m3.pfm" || fail "small render"
 expect_error "merge of different sizes" "is 16x16" "$O" merge "$T/m1.pfm.ckpt" "$T/m3.pfm.ckpt" --out "$T/x.png"
 

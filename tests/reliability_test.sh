@@ -208,7 +208,7 @@ camera_looking_away.json          render   no ray hit anything
 near_clip_past_everything.json    render   no ray hit anything
 no_light.json                     render   entirely black
 scale_overflow.json               render   degenerate
-huge_sphere.json                  render   -
+huge_sphere.json                  error    objects[0].radius
 far_apart.json                    render   -
 EOF
 # Made here: a scene nested 200000 levels deep must be refused at once, not eat memory

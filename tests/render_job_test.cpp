@@ -1,6 +1,8 @@
-// render_job.cpp: a stopped render writes its image and checkpoint, a resumed render
-// equals an uninterrupted one bit for bit, renders with different seeds merge into the
-// image of all their samples, and the statistics file holds every field.
+// render_job.cpp: a stopped render writes its image and checkpoint (one stopped before
+// its first sample writes nothing), a resumed render equals an uninterrupted one bit for
+// bit, renders with different seeds merge into the image of all their samples, the
+// statistics file holds every field, and outputs that cannot be written or that clash are
+// refused before rendering.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -99,6 +101,81 @@ TEST(RenderJob, StatisticsFileHasEveryField) {
   EXPECT_NEAR(j["rays_per_second"].get<double>(), j["rays_hit"].get<double>() / j["seconds"].get<double>(), 1.0);
 }
 
+TEST(RenderJob, StoppedBeforeTheFirstSampleWritesNothing) {
+  std::atomic<bool> stopped{true};
+  RenderJob job = small_job("early.png", 4);
+  std::ofstream(job.out) << "an earlier image";
+  RenderReport r = run_render_job(job, stopped, nullptr);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_FALSE(r.wrote_outputs);
+  EXPECT_EQ(std::filesystem::file_size(job.out), std::string("an earlier image").size());
+  EXPECT_FALSE(std::filesystem::exists(temp("early.png.ckpt")));
+}
+
+TEST(RenderJob, ResumeRefusesAMergedCheckpoint) {
+  std::atomic<bool> never{false};
+  run_render_job(small_job("p1.pfm", 1, 1), never, nullptr);
+  run_render_job(small_job("p2.pfm", 1, 2), never, nullptr);
+  write_checkpoint(
+      temp("p12.ckpt"),
+      merge_checkpoints({read_checkpoint(temp("p1.pfm.ckpt")), read_checkpoint(temp("p2.pfm.ckpt"))}, {"p1", "p2"}));
+  RenderJob resume = small_job("p3.pfm", 4, 1);
+  resume.resume = temp("p12.ckpt");
+  try {
+    run_render_job(resume, never, nullptr);
+    ADD_FAILURE() << "resumed a merge";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds the samples of 2 seeds"), std::string::npos) << e.what();
+  }
+}
+
+// The error a job throws (empty if none).
+std::string job_error(const RenderJob& job) {
+  std::atomic<bool> never{false};
+  try {
+    run_render_job(job, never, nullptr);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RenderJob, OutputsThatCannotBeWrittenOrClashAreRefused) {
+  RenderJob proc = small_job("x.png", 1);
+  proc.out = "/proc/octrace-test.png";  // a folder that takes no new file, even for root
+  EXPECT_NE(job_error(proc).find("cannot create files in /proc"), std::string::npos) << job_error(proc);
+  RenderJob folder = small_job("x.png", 1);
+  folder.checkpoint = std::filesystem::temp_directory_path();
+  EXPECT_NE(job_error(folder).find("is a folder"), std::string::npos) << job_error(folder);
+
+  RenderJob same = small_job("clash.png", 1);
+  same.stats = same.out;
+  EXPECT_NE(job_error(same).find("(--stats) is also the --out file"), std::string::npos) << job_error(same);
+  RenderJob ckpt = small_job("clash.png", 1);
+  ckpt.checkpoint = temp("./clash.png");
+  EXPECT_NE(job_error(ckpt).find("(--checkpoint) is also the --out file"), std::string::npos) << job_error(ckpt);
+
+  const std::filesystem::path scene = temp("clash-scene.json");
+  std::filesystem::copy_file(small_job("x.png", 1).scene, scene, std::filesystem::copy_options::overwrite_existing);
+  const auto size = std::filesystem::file_size(scene);
+  RenderJob over_scene = small_job("clash2.png", 1);
+  over_scene.scene = scene;
+  over_scene.stats = scene;
+  EXPECT_NE(job_error(over_scene).find("(--stats) is also the scene file"), std::string::npos);
+  EXPECT_EQ(std::filesystem::file_size(scene), size);
+
+  std::atomic<bool> never{false};
+  run_render_job(small_job("r.pfm", 1), never, nullptr);
+  RenderJob out_on_resume = small_job("r2.pfm", 2);
+  out_on_resume.resume = temp("r.pfm.ckpt");
+  out_on_resume.stats = temp("r.pfm.ckpt");
+  EXPECT_NE(job_error(out_on_resume).find("is also the checkpoint resumed from"), std::string::npos);
+  RenderJob in_place = small_job("r.pfm", 2);  // continuing a checkpoint where it lies is fine
+  in_place.resume = temp("r.pfm.ckpt");
+  EXPECT_EQ(job_error(in_place), "");
+  EXPECT_EQ(read_checkpoint(temp("r.pfm.ckpt")).spp, 2u);
+}
+
 TEST(RenderJob, BadInputIsAnError) {
   std::atomic<bool> never{false};
   RenderJob bad_ext = small_job("out.bmp", 1);
@@ -108,7 +185,8 @@ TEST(RenderJob, BadInputIsAnError) {
   EXPECT_THROW(run_render_job(missing, never, nullptr), Error);
   RenderJob huge = small_job("out.png", 1);
   huge.width = huge.height = 30000;
-  EXPECT_THROW(run_render_job(huge, never, nullptr), Error);
+  EXPECT_NE(job_error(huge).find("cornell-bunny.json: render.width x render.height"), std::string::npos)
+      << job_error(huge);
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 // scene_json.cpp: the scene format as the README gives it, and its errors (file, line, field).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "core/error.h"
 #include "support/test_scenes.h"
 
@@ -151,6 +154,12 @@ TEST(SceneJson, AbsurdValues) {
           R"(, "materials": {"m": {}}, "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 0, "material": "m"}]})")
           .find("objects[0].radius: must be positive"),
       std::string::npos);
+  const std::string sphere =
+      "{" + kCam + R"(, "materials": {"m": {}}, "objects": [{"type": "sphere", "center": [0, 0, 0], )";
+  EXPECT_NE(error_of(sphere + R"("radius": 1e6, "material": "m"}]})").find("objects[0].radius: 1000000.0 is too large"),
+            std::string::npos)
+      << error_of(sphere + R"("radius": 1e6, "material": "m"}]})");
+  EXPECT_EQ(error_of(sphere + R"("radius": 1e5, "material": "m"}]})"), "no error");
   EXPECT_NE(
       error_of(
           "{" + kCam +
@@ -196,6 +205,22 @@ TEST(SceneJson, FileErrors) {
   EXPECT_NE(error_of("").find("invalid JSON"), std::string::npos);
   EXPECT_NE(error_of("{\"camera\": {\"position\": [0, 0, 1], \"look_at\": [0, 0").find("invalid JSON"),
             std::string::npos);
+  const auto load_error = [](const std::filesystem::path& file) {
+    try {
+      load_scene(file);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(load_error("/dev/zero").find("/dev/zero: is not a regular file"), std::string::npos);
+  const auto big = std::filesystem::temp_directory_path() / "octrace-big-scene.json";
+  std::ofstream(big) << "{}";
+  std::filesystem::resize_file(big, kMaxSceneFileBytes + 1);  // sparse: nothing is written
+  EXPECT_NE(load_error(big).find("octrace-big-scene.json: is 64 MiB; a scene file is at most 64 MiB"),
+            std::string::npos)
+      << load_error(big);
+  std::filesystem::remove(big);
 }
 
 TEST(SceneJson, ShippedScenesLoad) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 
 #include "accel/accel.h"
 #include "accel/build_tasks.h"
@@ -73,10 +74,9 @@ public:
 
 private:
   // One pass over the node's primitives bins their centroids along all three axes at
-  // once; then a sweep per axis prices each of the bins - 1 planes by SAH.
-  // One pass over the node's primitives bins their centroids along all three axes at
   // once; then a sweep per axis prices each of the bins - 1 planes by SAH. Small nodes
-  // use fewer bins (no more than they have primitives).
+  // use fewer bins (no more than they have primitives). Bins come from the centroids'
+  // fraction of the extent, never from bins / extent, which overflows for a tiny extent.
   Split find_split(std::size_t begin, std::size_t end, const Aabb& centroids) const {
     constexpr int kMaxBins = 64;
     const std::size_t count_all = end - begin;
@@ -90,15 +90,17 @@ private:
     for (auto& axis_bins : bin) {
       for (int b = 0; b < bins; ++b) axis_bins[b] = {vec3(kInf), vec3(-kInf), 0u};
     }
-    vec3 scale(0.0f);
-    for (int axis = 0; axis < 3; ++axis) {
-      float extent = centroids.max[axis] - centroids.min[axis];
-      scale[axis] = extent > 0.0f ? static_cast<float>(bins) / extent : 0.0f;
-    }
+    const vec3 extent = centroids.max - centroids.min;
+    const auto splittable = [&](int axis) { return extent[axis] > 0.0f && std::isfinite(extent[axis]); };
+    const auto bin_of = [&](const vec3& c, int axis) {
+      if (!splittable(axis)) return 0;
+      float f = (c[axis] - centroids.min[axis]) / extent[axis] * static_cast<float>(bins);
+      return f >= 0.0f ? std::min(bins - 1, static_cast<int>(std::min(f, static_cast<float>(bins)))) : 0;
+    };
     for (std::size_t i = begin; i < end; ++i) {
       const Prim& p = prims_[i];
       for (int axis = 0; axis < 3; ++axis) {
-        int b = std::min(bins - 1, static_cast<int>((p.centroid[axis] - centroids.min[axis]) * scale[axis]));
+        int b = bin_of(p.centroid, axis);
         Bin& target = bin[axis][b];
         target.lo = glm::min(target.lo, p.box.min);
         target.hi = glm::max(target.hi, p.box.max);
@@ -107,7 +109,7 @@ private:
     }
     Split best;
     for (int axis = 0; axis < 3; ++axis) {
-      if (scale[axis] == 0.0f) continue;
+      if (!splittable(axis)) continue;
       // Sweep from the right for the cost of the right side of each plane.
       std::array<float, kMaxBins> right_cost;
       Aabb acc;
@@ -124,7 +126,8 @@ private:
         count += bin[axis][b].count;
         float cost = (count ? acc.surface_area() * static_cast<float>(count) : 0.0f) + right_cost[b + 1];
         if (count > 0 && count < count_all && cost < best.cost) {
-          best = {axis, centroids.min[axis] + static_cast<float>(b + 1) / scale[axis], cost};
+          best = {axis, centroids.min[axis] + extent[axis] * (static_cast<float>(b + 1) / static_cast<float>(bins)),
+                  cost};
         }
       }
     }

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -208,6 +209,9 @@ std::function<int()> add_bench_command(CLI::App& c) {
   c.add_flag("--quiet,-q", f->quiet, "No progress and no table on the terminal");
   add_accel_flags(c, f->accel_flags);
   return [f, &c] {
+    // CLI::Range lets NaN through.
+    if (std::isnan(f->budget)) throw Error("--budget", "must be a number of seconds");
+    if (std::isnan(f->scaling_budget)) throw Error("--scaling-budget", "must be a number of seconds");
     if (f->sweep) {
       reject_with_sweep(c, {"--octree-leaf", "--octree-depth", "--bvh-leaf"});
       return run_sweep_command(c, *f);

@@ -56,6 +56,7 @@ std::function<int()> add_raycast_command(CLI::App& c) {
     int w = f->width > 0 ? f->width : scene.render.width, h = f->height > 0 ? f->height : scene.render.height;
     std::vector<gpu::RayQuery> rays =
         f->rays == "primary" ? make_primary_rays(scene, gpu, w, h, f->seed) : make_diffuse_rays(gpu, f->count, f->seed);
+    if (rays.empty()) throw Error(f->scene, "has no surface to cast diffuse rays from");
     gpu::HeadlessContext context;
     nlohmann::ordered_json out;
     out["scene"] = f->scene;

@@ -62,6 +62,10 @@ std::function<int()> add_render_command(CLI::App& c) {
     RenderReport report = run_render_job(
         job, stop, [&](int done, int total, double s, std::uint64_t hits) { progress.update(done, total, s, hits); });
     progress.finish();
+    if (!report.wrote_outputs) {
+      std::fprintf(stderr, "%s: interrupted before the first sample; nothing written\n", job.out.c_str());
+      return 130;
+    }
     if (!f->quiet) {
       std::fprintf(stderr, "%s: %d spp in %s, %srays/s (%s, %s)%s\n", job.out.c_str(), report.spp,
                    format_duration(report.seconds).c_str(), format_rate(report.rays_per_second()).c_str(),

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 
@@ -17,9 +18,12 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.failure_message([](const CLI::App*, const CLI::Error& e) { return std::string(e.what()); });
   ot::app::Commands commands(app);
-  if (argc > 1 && argv[1][0] != '-' && !app.get_subcommand_ptr(argv[1])) {
+  // (CLI11's get_subcommand_ptr throws for an unknown name rather than returning null.)
+  const std::vector<CLI::App*> subcommands = app.get_subcommands({});
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::none_of(subcommands.begin(), subcommands.end(), [&](const CLI::App* c) { return c->check_name(argv[1]); })) {
     std::string names;
-    for (const CLI::App* c : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + c->get_name();
+    for (const CLI::App* c : subcommands) names += (names.empty() ? "" : ", ") + c->get_name();
     std::fprintf(stderr, "octrace: error: unknown command \"%s\" (expected one of: %s)\n",
                  ot::one_line(argv[1]).c_str(), names.c_str());
     return 1;

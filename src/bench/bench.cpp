@@ -421,8 +421,11 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
       scene->render.height = o.height;
       scene->render.spp = o.spp;
       if (o.max_depth >= 0) scene->render.max_depth = o.max_depth;
+      if (scene->triangles().empty() && scene->spheres().empty())
+        throw Error(bs.file.string(), "has no triangles or spheres to measure");
     } catch (const Error& e) {
       load_error = e.what();
+      scene.reset();
     }
     std::vector<RunRecord> records(o.accels.size());
     std::vector<Outcome> outcomes(o.accels.size());

@@ -26,8 +26,9 @@ void write_atomically(const std::filesystem::path& target,
   if (!std::filesystem::exists(tmp, ec)) throw Error(target.string(), "cannot write file");
   std::filesystem::rename(tmp, target, ec);
   if (ec) {
+    const std::string reason = ec.message();  // before remove() reuses ec
     std::filesystem::remove(tmp, ec);
-    throw Error(target.string(), "cannot replace file: " + ec.message());
+    throw Error(target.string(), "cannot replace file: " + reason);
   }
 }
 

@@ -2,15 +2,21 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <exception>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <string_view>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "gpu/context.h"
 #include "render/checkpoint.h"
+#include "scene/scene.h"
 
 namespace ot {
 namespace {
@@ -19,14 +25,50 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::string read_text(const std::filesystem::path& file) {
-  if (std::error_code ec; std::filesystem::is_directory(file, ec))
-    throw Error(file.string(), "is a directory, not a scene file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string(), "cannot open scene file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// Refuses, before hours of rendering, an output that cannot be written: a folder that
+// does not exist or takes no new file (probed with the temporary name the write will
+// use), a path that is a folder, or two outputs (or an output and the scene or the
+// checkpoint resumed from) that are the same file. The checkpoint may be the one resumed.
+void check_outputs(const RenderJob& job, const std::filesystem::path& ckpt) {
+  namespace fs = std::filesystem;
+  const std::vector<std::pair<const char*, fs::path>> outputs = {
+      {"--out", job.out}, {"--checkpoint", ckpt}, {"--stats", job.stats}};
+  std::vector<std::pair<std::string, fs::path>> taken = {{"the scene file", job.scene}};
+  if (!job.resume.empty()) taken.push_back({"the checkpoint resumed from", job.resume});
+  for (const auto& [flag, p] : outputs) {
+    if (p.empty()) continue;
+    std::error_code ec;
+    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir, ec)) throw Error(p.string(), "its folder does not exist");
+    if (fs::is_directory(p, ec)) throw Error(p.string(), "is a folder, not a file");
+    const fs::path here = fs::weakly_canonical(p, ec);
+    for (const auto& [what, other] : taken) {
+      std::error_code ec2;
+      if (!ec && here == fs::weakly_canonical(other, ec2) && !ec2 &&
+          !(std::string_view(flag) == "--checkpoint" && what == "the checkpoint resumed from")) {
+        throw Error(p.string(), fmt::format("({}) is also {}", flag, what));
+      }
+    }
+    taken.push_back({fmt::format("the {} file", flag), p});
+    fs::path probe = p;
+    probe += ".tmp-" + std::to_string(::getpid());
+    if (!std::ofstream(probe)) throw Error(p.string(), fmt::format("cannot create files in {}", dir.string()));
+    fs::remove(probe, ec);
+  }
+}
+
+// Writes every output even when one fails (the checkpoint first: it loses nothing), then
+// throws the first failure.
+void write_outputs(const std::vector<std::function<void()>>& writes) {
+  std::exception_ptr first;
+  for (const auto& write : writes) {
+    try {
+      write();
+    } catch (...) {
+      if (!first) first = std::current_exception();
+    }
+  }
+  if (first) std::rethrow_exception(first);
 }
 
 void apply_overrides(const RenderJob& job, Scene& scene) {
@@ -37,7 +79,9 @@ void apply_overrides(const RenderJob& job, Scene& scene) {
   if (job.max_depth) r.max_depth = *job.max_depth;
   if (job.seed) r.seed = *job.seed;
   if (static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height) > (1ull << 28)) {
-    throw Error(fmt::format("an image of {}x{} pixels is too large (at most 268 million pixels)", r.width, r.height));
+    throw Error(job.scene.string(), fmt::format("render.width x render.height (or --width x --height): an image of "
+                                                "{}x{} pixels is too large (at most 268 million pixels)",
+                                                r.width, r.height));
   }
 }
 
@@ -50,7 +94,11 @@ Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t s
   if (c.width != static_cast<std::uint32_t>(r.width) || c.height != static_cast<std::uint32_t>(r.height)) {
     throw Error(name, fmt::format("is {}x{}, the render is {}x{}", c.width, c.height, r.width, r.height));
   }
-  if (c.seed != r.seed) throw Error(name, fmt::format("was rendered with seed {}, not {}", c.seed, r.seed));
+  if (c.seeds.size() != 1) {
+    throw Error(name, fmt::format("holds the samples of {} seeds (a merge): merge more checkpoints into it instead",
+                                  c.seeds.size()));
+  }
+  if (c.seeds[0] != r.seed) throw Error(name, fmt::format("was rendered with seed {}, not {}", c.seeds[0], r.seed));
   if (c.max_depth != static_cast<std::uint32_t>(r.max_depth)) {
     throw Error(name, fmt::format("was rendered with max_depth {}, not {}", c.max_depth, r.max_depth));
   }
@@ -65,7 +113,7 @@ Checkpoint snapshot(Renderer& renderer, const Scene& scene, std::uint64_t scene_
   c.height = static_cast<std::uint32_t>(renderer.height());
   c.spp = static_cast<std::uint32_t>(renderer.samples());
   c.max_depth = static_cast<std::uint32_t>(scene.render.max_depth);
-  c.seed = scene.render.seed;
+  c.seeds = {scene.render.seed};
   c.scene_hash = scene_hash;
   RenderCounters k = renderer.counters();
   c.rays = k.rays;
@@ -83,15 +131,12 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   if (!is_image_extension(job.out)) {
     throw Error(job.out.string(), "unknown image format (expected .png, .exr or .pfm)");
   }
-  // Refuse an unwritable destination now, not after hours of rendering.
-  for (const std::filesystem::path& p : {job.out, job.stats, job.checkpoint}) {
-    std::error_code ec;
-    std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-    if (!p.empty() && !std::filesystem::is_directory(dir, ec)) throw Error(p.string(), "its folder does not exist");
-  }
-  const std::string text = read_text(job.scene);
-  const std::uint64_t scene_hash = hash_text(text);
+  const std::filesystem::path ckpt =
+      job.checkpoint.empty() ? std::filesystem::path(job.out.string() + ".ckpt") : job.checkpoint;
+  check_outputs(job, ckpt);
+  const std::string text = read_scene_text(job.scene);
   Scene scene = parse_scene(text, job.scene);
+  const std::uint64_t scene_hash = hash_scene(text, scene);
   apply_overrides(job, scene);
   if (scene.objects.empty())
     warn(fmt::format("{}: the scene has no objects; the image shows only the background", job.scene.string()));
@@ -138,12 +183,16 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   report.spp = renderer.samples();
   report.counters = renderer.counters();
   report.gpu_bytes = renderer.gpu_bytes();
+  // Stopped before the first sample of a fresh render: nothing to keep, and earlier
+  // outputs at these paths are left as they were.
+  report.wrote_outputs = report.spp > 0 || resumed.has_value();
+  if (!report.wrote_outputs) return report;
 
-  write_image(job.out, renderer.image(), job.tonemap, job.exposure);
-  std::filesystem::path ckpt = job.checkpoint;
-  if (ckpt.empty()) ckpt = std::filesystem::path(job.out.string() + ".ckpt");
-  write_checkpoint(ckpt, snapshot(renderer, scene, scene_hash, report.seconds));
-  if (!job.stats.empty()) write_stats_json(job.stats, report);
+  write_outputs({[&] { write_checkpoint(ckpt, snapshot(renderer, scene, scene_hash, report.seconds)); },
+                 [&] { write_image(job.out, renderer.image(), job.tonemap, job.exposure); },
+                 [&] {
+                   if (!job.stats.empty()) write_stats_json(job.stats, report);
+                 }});
   if (report.counters.bad_samples > 0) {
     warn(fmt::format("dropped {} NaN or infinite samples", report.counters.bad_samples));
   }

@@ -42,6 +42,7 @@ struct RenderReport {
   std::string renderer;
   std::uint64_t triangles = 0, spheres = 0;
   bool interrupted = false;
+  bool wrote_outputs = true;  // false: stopped before a fresh render's first sample, nothing written
   double rays_per_second() const { return seconds > 0.0 ? static_cast<double>(counters.rays_hit) / seconds : 0.0; }
 };
 

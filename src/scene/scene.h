@@ -119,6 +119,12 @@ private:
 
 // Parses a scene file (JSON, see README); throws ot::Error naming the file, line and field.
 Scene load_scene(const std::filesystem::path& file);
+// A scene file's text: a regular file of at most kMaxSceneFileBytes; throws ot::Error naming it.
+inline constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
+std::string read_scene_text(const std::filesystem::path& file);
+// The largest sphere radius: beyond it single precision no longer resolves the surface
+// near its points (a point is only known to about 1e-7 of the radius).
+inline constexpr double kMaxSphereRadius = 1e5;
 // The same from text already in memory; `file` names it in messages and anchors relative mesh paths.
 Scene parse_scene(const std::string& text, const std::filesystem::path& file);
 

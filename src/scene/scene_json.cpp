@@ -313,6 +313,11 @@ Object read_object(const Reader& r, const json& j, const std::string& p, Scene& 
     o.center = r.vector(r.require(j, p, "center"), p + ".center");
     o.radius = r.real(r.require(j, p, "radius"), p + ".radius", 0.0, 1e30);
     if (o.radius <= 0.0f) r.fail(p + ".radius", "must be positive");
+    if (static_cast<double>(o.radius) > kMaxSphereRadius) {
+      r.fail(p + ".radius", fmt::format("{} is too large (at most {:g}: single precision does not resolve a bigger "
+                                        "sphere's surface; a ground plane is a quad)",
+                                        j["radius"].dump(), kMaxSphereRadius));
+    }
     o.material = material_ref(r, r.require(j, p, "material"), p + ".material", scene, named);
     o.name = fmt::format("sphere {}", index);
   } else if (type == "quad") {
@@ -398,14 +403,25 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file) {
   return scene;
 }
 
-Scene load_scene(const std::filesystem::path& file) {
+std::string read_scene_text(const std::filesystem::path& file) {
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw Error(file.string(), "is a directory, not a scene file");
+  const auto status = std::filesystem::status(file, ec);
+  if (std::filesystem::is_directory(status)) throw Error(file.string(), "is a directory, not a scene file");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw Error(file.string(), "is not a regular file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string(), "cannot open scene file");
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxSceneFileBytes) {
+    throw Error(file.string(),
+                fmt::format("is {} MiB; a scene file is at most {} MiB (meshes go in files of their own)", size >> 20,
+                            kMaxSceneFileBytes >> 20));
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_scene(ss.str(), file);
+  return ss.str();
 }
+
+Scene load_scene(const std::filesystem::path& file) { return parse_scene(read_scene_text(file), file); }
 
 }  // namespace ot
