@@ -122,6 +122,20 @@ grep -q "\"spp\": $((done_spp + 2))" "$T/res.json" || fail "resumed render did n
 expect_error "merge of the same seed" "repeats seed" "$O" merge "$T/m1.pfm.ckpt" "$T/m1.pfm.ckpt" --out "$T/x.png"
 "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/m12.png" --checkpoint "$T/m12.ckpt" 2> /dev/null || fail "merge to a checkpoint"
 expect_error "merge of a merged seed again" "repeats seed 2 of" "$O" merge "$T/m12.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png"
+expect_error "merge over one of its inputs" "(--checkpoint) is also an input checkpoint" \
+  "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png" --checkpoint "$T/m1.pfm.ckpt"
+expect_error "merge into a missing folder" "its folder does not exist" \
+  "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png" --checkpoint "$T/nowhere/x.ckpt"
+[ ! -e "$T/x.png" ] || fail "a refused merge wrote its image"
+
+# Outputs that are no regular files, and shader dumps that cannot be written.
+mkfifo "$T/fifo"
+expect_error "stats into a pipe" "is not a regular file" "$O" render "$S" --out "$T/p.png" --stats "$T/fifo" "${small[@]}"
+mkdir -p "$T/dump/pathtrace_none_storage.comp"
+expect_error "a shader dump onto a folder" "pathtrace_none_storage.comp: cannot write" "$O" shaders --dump "$T/dump"
+expect_error "a shader dump into a file" "cannot make this folder" "$O" shaders --dump "$T/fifo"
+printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "render": {"width": 32768, "height": 32768}}\n' > "$T/wide.json"
+expect_error "a window wider than a window can be" "render.width x render.height: a window of 32768x32768" "$O" view "$T/wide.json"
 "$O" render "$S" --seed 3 --width 16 --height 16 --spp 1 -q --out "$T/m3.pfm" || fail "small render"
 expect_error "merge of different sizes" "is 16x16" "$O" merge "$T/m1.pfm.ckpt" "$T/m3.pfm.ckpt" --out "$T/x.png"
 

@@ -103,7 +103,9 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
       ASSERT_LT(prim, gpu.prim_count());
       EXPECT_TRUE(gpu.valid_prim(prim));
       EXPECT_TRUE(touches(gpu, prim, wide)) << "prim " << prim << " does not touch its leaf";
-      EXPECT_TRUE(octree_content_box(c.box, n).contains(part_inside(gpu, prim, c.box)))
+      // (Decoded here from the cell's lower corner, a box face on the cell's upper face can
+      // come out an ulp short; the traversal takes that face's parameter from the cell's.)
+      EXPECT_TRUE(widened_by_ulps(octree_content_box(c.box, n), c.box).contains(part_inside(gpu, prim, c.box)))
           << "prim " << prim << " reaches out of its leaf's content box";
       in_leaf[prim] = true;
     }
@@ -156,6 +158,25 @@ TEST(Octree, StopsAtTheLimits) {
   EXPECT_EQ(a.stats.nodes, 1u);
   EXPECT_EQ(a.stats.references, gpu.prim_count());
   EXPECT_LE(build_octree(gpu, {8, 5, 0}).stats.height, 5u);
+}
+
+TEST(Octree, CoplanarOverlappingTrianglesStopSplitting) {
+  // 20 copies of one quad (and a sphere above, so that the root is no flat box): every cell
+  // off the quad's diagonal holds the same 20 triangles, so
+  // splitting it never helps; only the diagonal's cells go on to the depth limit. (Split
+  // down to depth 12 regardless, the quad would take about 4^12 = 16.8 million leaves.)
+  std::string objects = R"({"type": "sphere", "center": [0.5, 0.5, 1], "radius": 0.1, "material": "m"})";
+  for (int i = 0; i < 20; ++i) {
+    objects +=
+        R"(, {"type": "quad", "origin": [0, 0, 0.3], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0], "material": "m"})";
+  }
+  GpuScene gpu = build_gpu_scene(test::scene_from_json(
+      R"({"camera": {"position": [0.5, 0.5, 3], "look_at": [0.5, 0.5, 0]}, "materials": {"m": {}}, "objects": [)" +
+      objects + "]}"));
+  Accel a = build_octree(gpu, {});
+  EXPECT_LT(a.stats.nodes, 200'000u);
+  EXPECT_EQ(a.stats.height, 12u);  // along the diagonal
+  check_invariants(gpu, {});
 }
 
 TEST(Octree, SameTreeWithAnyNumberOfThreads) {

@@ -61,24 +61,46 @@ TEST(Scene, MovingAnObjectChangesOnlyItsGeometry) {
 
 TEST(Scene, MeshNormalsFollowTheTransform) {
   test::asset("deer/deer_1508.obj");
-  Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+  // Also mirrored (one negative scale): the faces are wound the other way, so that their
+  // front (v1 - v0) x (v2 - v0), the side that emits, stays on the vertex normals' side.
+  for (const char* scale : {"[1, 3, 1]", "[-1, 3, 1]", "[-1, -3, -1]"}) {
+    Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
     "materials": {"m": {}}, "objects": [{"type": "mesh", "file": "../assets/models/deer/deer_1508.obj", "material": "m",
-      "transform": {"scale": [1, 3, 1], "rotate_deg": [0, 0, 30]}}]})");
-  ASSERT_FALSE(s.triangles().empty());
-  int agreeing = 0;
-  for (const WorldTriangle& t : s.triangles()) {
-    ASSERT_TRUE(t.vertex_normals);
-    vec3 ng = glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]);
-    if (glm::length(ng) == 0.0f) continue;
-    vec3 ns = glm::normalize(t.n[0] + t.n[1] + t.n[2]);
-    agreeing += glm::dot(ns, glm::normalize(ng)) > 0.0f;
-    for (const vec3& n : t.n) {
-      float len = glm::length(n);
-      EXPECT_TRUE(len == 0.0f || std::abs(len - 1.0f) < 1e-4f) << len;  // unit, or zero where the file's was unusable
+      "transform": {"scale": )" + std::string(scale) +
+                                    R"(, "rotate_deg": [0, 0, 30]}}]})");
+    ASSERT_FALSE(s.triangles().empty());
+    int agreeing = 0;
+    for (const WorldTriangle& t : s.triangles()) {
+      ASSERT_TRUE(t.vertex_normals);
+      vec3 ng = glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]);
+      if (glm::length(ng) == 0.0f) continue;
+      vec3 ns = glm::normalize(t.n[0] + t.n[1] + t.n[2]);
+      agreeing += glm::dot(ns, glm::normalize(ng)) > 0.0f;
+      for (const vec3& n : t.n) {
+        float len = glm::length(n);
+        EXPECT_TRUE(len == 0.0f || std::abs(len - 1.0f) < 1e-4f) << len;  // unit, or zero where the file's was unusable
+      }
+    }
+    // Transformed with the inverse transpose, vertex normals stay on the faces' side.
+    EXPECT_GT(agreeing, static_cast<int>(s.triangles().size() * 9 / 10)) << "scale " << scale;
+  }
+}
+
+TEST(Scene, MirroredQuadKeepsItsFront) {
+  // (Quads take transforms in the viewer, where they can be scaled and moved.)
+  Scene s = test::scene_from_json(
+      R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "materials": {"m": {}}, "objects": [
+        {"type": "quad", "origin": [0, 0, 0], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0], "material": "m"}]})");
+  // edge_u x edge_v is +z; mirrored in z as well, the front follows the mirror to -z.
+  for (vec3 scale : {vec3(-1, 1, 1), vec3(1, -1, 1), vec3(-1, -1, -1)}) {
+    Transform t;
+    t.scale = scale;
+    s.set_transform(0, t);
+    for (const WorldTriangle& tri : s.triangles()) {
+      vec3 ng = glm::normalize(glm::cross(tri.p[1] - tri.p[0], tri.p[2] - tri.p[0]));
+      EXPECT_NEAR(ng.z, scale.z, 1e-6f) << scale.x << " " << scale.y << " " << scale.z;
     }
   }
-  // Transformed with the inverse transpose, vertex normals stay on the faces' side.
-  EXPECT_GT(agreeing, static_cast<int>(s.triangles().size() * 9 / 10));
 }
 
 }  // namespace

@@ -32,7 +32,15 @@ struct Task {
   std::size_t slot;
   Aabb box;
   std::vector<std::uint32_t> prims;
+  int stalled;  // levels above it in a row whose split left every primitive in every child that got any
 };
+
+// Splits in a row that leave every primitive in every child that gets one before a node
+// stops splitting: coplanar overlapping triangles would otherwise fill their plane with
+// cells down to the depth limit. (A split or two like that can still pay, the children's
+// content boxes being tighter: three in a row leave the trees of the thesis's scenes as
+// they were without the rule.)
+constexpr int kMaxStalledSplits = 3;
 
 Aabb child_box(const Aabb& box, unsigned c) {
   vec3 mid = box.center();
@@ -66,7 +74,7 @@ public:
     Subtree top;
     std::vector<Task> tasks;
     auto scratch = std::make_unique<Scratch>();
-    build_node(top, 0, accel.bounds, prims, 0, &tasks, *scratch);
+    build_node(top, 0, accel.bounds, prims, 0, 0, &tasks, *scratch);
     std::vector<Subtree> subtrees(tasks.size());
     std::vector<Aabb> task_content(tasks.size());
     run_tasks(tasks, subtrees, task_content);
@@ -225,13 +233,13 @@ private:
   // left to a task, and the top-level nodes above it, get their boxes once the tasks are
   // built (top_content).
   Aabb build_node(Subtree& st, std::size_t slot, const Aabb& box, std::vector<std::uint32_t>& prims, int depth,
-                  std::vector<Task>* tasks, Scratch& scratch) {
+                  int stalled, std::vector<Task>* tasks, Scratch& scratch) {
     if (prims.size() <= static_cast<std::size_t>(params_.leaf_size) || depth >= params_.max_depth ||
         node_count_.load(std::memory_order_relaxed) > kMaxNodes) {
       return make_leaf(st, slot, box, prims);
     }
     if (tasks && depth == kTaskDepth) {
-      tasks->push_back({slot, box, std::move(prims)});
+      tasks->push_back({slot, box, std::move(prims), stalled});
       return {};
     }
     std::array<std::vector<std::uint32_t>, 8>& children = scratch.levels[static_cast<std::size_t>(depth)];
@@ -241,6 +249,10 @@ private:
     for (const auto& c : children) total += c.size();
     // Splitting that copies (nearly) every primitive into every child does not help.
     if (total > 4 * prims.size()) return make_leaf(st, slot, box, prims);
+    const bool progress = std::any_of(children.begin(), children.end(),
+                                      [&](const auto& c) { return !c.empty() && c.size() < prims.size(); });
+    stalled = progress ? 0 : stalled + 1;
+    if (stalled >= kMaxStalledSplits) return make_leaf(st, slot, box, prims);
     const auto base = static_cast<std::uint32_t>(st.nodes.size());
     st.nodes.resize(base + 8);
     node_count_.fetch_add(8, std::memory_order_relaxed);
@@ -248,7 +260,7 @@ private:
     for (unsigned c = 0; c < 8; ++c) mask |= children[c].empty() ? 0u : 1u << c;
     Aabb content;
     for (unsigned c = 0; c < 8; ++c) {
-      content.grow(build_node(st, base + c, child_box(box, c), children[c], depth + 1, tasks, scratch));
+      content.grow(build_node(st, base + c, child_box(box, c), children[c], depth + 1, stalled, tasks, scratch));
     }
     auto [lo, hi] = encode_box(box, content);  // above tasks: redone by top_content
     st.nodes[slot] = {base, OT_OCTREE_INTERIOR | mask, lo, hi};
@@ -259,7 +271,8 @@ private:
     std::vector<std::unique_ptr<Scratch>> scratch(worker_count(tasks.size(), params_.threads));
     for (auto& s : scratch) s = std::make_unique<Scratch>();
     parallel_for(tasks.size(), params_.threads, [&](std::size_t i, unsigned worker) {
-      content[i] = build_node(out[i], 0, tasks[i].box, tasks[i].prims, kTaskDepth, nullptr, *scratch[worker]);
+      content[i] =
+          build_node(out[i], 0, tasks[i].box, tasks[i].prims, kTaskDepth, tasks[i].stalled, nullptr, *scratch[worker]);
     });
   }
 

@@ -2,7 +2,10 @@
 // with different seeds (on one machine or many) into the image of all their samples.
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/checkpoint.h"
 
@@ -25,10 +28,14 @@ std::function<int()> add_merge_command(CLI::App& c) {
   c.add_option("--out,-o", f->out, "Output image (.png, .exr, .pfm)")->required();
   c.add_option("--checkpoint", f->checkpoint, "Also write the merged checkpoint here");
   c.add_option("--tonemap", f->tonemap, "PNG tone mapping: clamp, aces or reinhard")->capture_default_str();
-  c.add_option("--exposure", f->exposure, "Exposure in EV stops (PNG)");
+  c.add_option("--exposure", f->exposure, "Exposure in EV stops (PNG)")->check(CLI::Range(-64.0, 64.0));
   return [f] {
+    if (!std::isfinite(f->exposure)) throw Error("--exposure", "must be a finite number");  // CLI::Range passes NaN
     ToneMap tm = parse_tonemap(f->tonemap);
     if (!is_image_extension(f->out)) throw Error(f->out, "unknown image format (expected .png, .exr or .pfm)");
+    std::vector<FileRole> inputs;
+    for (const std::string& in : f->inputs) inputs.push_back({"an input checkpoint", in});
+    check_outputs({{"--out", f->out}, {"--checkpoint", f->checkpoint}}, inputs);
     std::vector<Checkpoint> parts;
     for (const std::string& in : f->inputs) parts.push_back(read_checkpoint(in));
     Checkpoint merged = merge_checkpoints(parts, f->inputs);

@@ -11,6 +11,19 @@
 #include "gpu/shader_source.h"
 
 namespace ot::app {
+namespace {
+
+// Writes and closes the file, then checks that every byte went: a folder or a full device
+// in its place is an error, not a listed file.
+void write_text(const std::filesystem::path& out, const std::string& text) {
+  std::ofstream file(out, std::ios::binary);
+  file << text;
+  file.close();
+  if (!file) throw Error(out.string(), "cannot write");
+  std::printf("%s\n", out.c_str());
+}
+
+}  // namespace
 
 std::function<int()> add_shaders_command(CLI::App& c) {
   auto dir = std::make_shared<std::string>();
@@ -20,7 +33,9 @@ std::function<int()> add_shaders_command(CLI::App& c) {
       for (const gpu::EmbeddedShader& s : gpu::embedded_shaders()) std::printf("%s\n", s.name);
       return 0;
     }
-    std::filesystem::create_directories(*dir);
+    std::error_code ec;
+    std::filesystem::create_directories(*dir, ec);
+    if (ec || !std::filesystem::is_directory(*dir)) throw Error(*dir, "cannot make this folder");
     const std::pair<const char*, gpu::Defines> accels[] = {
         {"none", {{"OT_ACCEL_NONE", "1"}}},
         {"octree", {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}}},
@@ -40,18 +55,14 @@ std::function<int()> add_shaders_command(CLI::App& c) {
           defines.insert(defines.end(), read_defines.begin(), read_defines.end());
           std::string stem = std::filesystem::path(program).stem().string();
           std::filesystem::path out = std::filesystem::path(*dir) / fmt::format("{}_{}_{}.comp", stem, accel, read);
-          std::ofstream(out) << gpu::expand_shader(program, defines).text;
-          if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
-          std::printf("%s\n", out.c_str());
+          write_text(out, gpu::expand_shader(program, defines).text);
         }
       }
     }
     // The viewer's display pass: one variant per stage.
     for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) {
       std::filesystem::path out = std::filesystem::path(*dir) / stage;
-      std::ofstream(out) << gpu::expand_shader(stage, {}).text;
-      if (!std::filesystem::exists(out)) throw Error(out.string(), "cannot write");
-      std::printf("%s\n", out.c_str());
+      write_text(out, gpu::expand_shader(stage, {}).text);
     }
     return 0;
   };

@@ -23,9 +23,10 @@ struct ViewFlags {
 std::function<int()> add_view_command(CLI::App& c) {
   auto f = std::make_shared<ViewFlags>();
   c.add_option("scene", f->options.scene, "Scene file (JSON)")->required();
-  c.add_option("--width", f->width, "Window width (default: the scene's image width)")->check(CLI::Range(16, 16384));
+  c.add_option("--width", f->width, "Window width (default: the scene's image width)")
+      ->check(CLI::Range(16, viewer::kMaxWindowSide));
   c.add_option("--height", f->height, "Window height (default: the scene's image height)")
-      ->check(CLI::Range(16, 16384));
+      ->check(CLI::Range(16, viewer::kMaxWindowSide));
   c.add_option("--spp", f->spp, "Stop refining at this many samples per pixel (default: the scene's)")
       ->check(CLI::Range(1, 1 << 24));
   c.add_option("--max-depth", f->max_depth, "Most bounces after the camera ray")->check(CLI::Range(0, 1024));

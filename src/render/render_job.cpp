@@ -2,14 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <unistd.h>
-
 #include <chrono>
 #include <exception>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <string_view>
 #include <vector>
 
 #include "core/atomic_file.h"
@@ -24,38 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// Refuses, before hours of rendering, an output that cannot be written: a folder that
-// does not exist or takes no new file (probed with the temporary name the write will
-// use), a path that is a folder, or two outputs (or an output and the scene or the
-// checkpoint resumed from) that are the same file. The checkpoint may be the one resumed.
-void check_outputs(const RenderJob& job, const std::filesystem::path& ckpt) {
-  namespace fs = std::filesystem;
-  const std::vector<std::pair<const char*, fs::path>> outputs = {
-      {"--out", job.out}, {"--checkpoint", ckpt}, {"--stats", job.stats}};
-  std::vector<std::pair<std::string, fs::path>> taken = {{"the scene file", job.scene}};
-  if (!job.resume.empty()) taken.push_back({"the checkpoint resumed from", job.resume});
-  for (const auto& [flag, p] : outputs) {
-    if (p.empty()) continue;
-    std::error_code ec;
-    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir, ec)) throw Error(p.string(), "its folder does not exist");
-    if (fs::is_directory(p, ec)) throw Error(p.string(), "is a folder, not a file");
-    const fs::path here = fs::weakly_canonical(p, ec);
-    for (const auto& [what, other] : taken) {
-      std::error_code ec2;
-      if (!ec && here == fs::weakly_canonical(other, ec2) && !ec2 &&
-          !(std::string_view(flag) == "--checkpoint" && what == "the checkpoint resumed from")) {
-        throw Error(p.string(), fmt::format("({}) is also {}", flag, what));
-      }
-    }
-    taken.push_back({fmt::format("the {} file", flag), p});
-    fs::path probe = p;
-    probe += ".tmp-" + std::to_string(::getpid());
-    if (!std::ofstream(probe)) throw Error(p.string(), fmt::format("cannot create files in {}", dir.string()));
-    fs::remove(probe, ec);
-  }
-}
 
 // Writes every output even when one fails (the checkpoint first: it loses nothing), then
 // throws the first failure.
@@ -133,7 +98,14 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   }
   const std::filesystem::path ckpt =
       job.checkpoint.empty() ? std::filesystem::path(job.out.string() + ".ckpt") : job.checkpoint;
-  check_outputs(job, ckpt);
+  // Refused now, not after hours of rendering. The checkpoint may be the one resumed from
+  // (continued in place); then the resumed file is left out of the inputs, the checkpoint
+  // output standing for it.
+  std::vector<FileRole> inputs = {{"the scene file", job.scene}};
+  std::error_code ec;
+  if (!job.resume.empty() && !std::filesystem::equivalent(job.resume, ckpt, ec))
+    inputs.push_back({"the checkpoint resumed from", job.resume});
+  check_outputs({{"--out", job.out}, {"--checkpoint", ckpt}, {"--stats", job.stats}}, inputs);
   const std::string text = read_scene_text(job.scene);
   Scene scene = parse_scene(text, job.scene);
   const std::uint64_t scene_hash = hash_scene(text, scene);

@@ -46,6 +46,9 @@ void Scene::write_world(std::size_t object, std::uint32_t first_triangle, std::u
   const mat3 normal_matrix = glm::transpose(glm::inverse(mat3(m)));
   auto point = [&m](vec3 p) { return vec3(m * vec4(p, 1.0f)); };
   const auto id = static_cast<std::uint32_t>(object);
+  // A mirroring transform (an odd number of negative scales) would turn the winding, and
+  // with it the emitting front side, inside out: its triangles are wound the other way.
+  const bool mirrored = glm::determinant(mat3(m)) < 0.0f;
   if (o.kind == Object::Kind::Sphere) {
     vec3 s = glm::abs(o.transform.scale);
     spheres_[first_sphere] = {point(o.center), o.radius * max_component(s), o.material, id};
@@ -54,6 +57,7 @@ void Scene::write_world(std::size_t object, std::uint32_t first_triangle, std::u
   if (o.kind == Object::Kind::Quad) {
     vec3 p0 = point(o.origin), pu = point(o.origin + o.edge_u), puv = point(o.origin + o.edge_u + o.edge_v),
          pv = point(o.origin + o.edge_v);
+    if (mirrored) std::swap(pu, pv);
     triangles_[first_triangle] = {{p0, pu, puv}, {}, false, o.material, id};
     triangles_[first_triangle + 1] = {{p0, puv, pv}, {}, false, o.material, id};
     return;
@@ -63,7 +67,7 @@ void Scene::write_world(std::size_t object, std::uint32_t first_triangle, std::u
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     WorldTriangle& t = triangles_[first_triangle + f];
     for (int k = 0; k < 3; ++k) {
-      std::uint32_t v = mesh.faces[f][k];
+      std::uint32_t v = mesh.faces[f][mirrored && k > 0 ? 3 - k : k];
       t.p[k] = point(mesh.positions[v]);
       // A zero or broken normal stays zero: that triangle is shaded flat (gpu_scene.cpp).
       vec3 n = has_normals ? normal_matrix * mesh.normals[v] : vec3(0.0f);

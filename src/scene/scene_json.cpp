@@ -326,7 +326,13 @@ Object read_object(const Reader& r, const json& j, const std::string& p, Scene& 
     o.origin = r.vector(r.require(j, p, "origin"), p + ".origin");
     o.edge_u = r.vector(r.require(j, p, "edge_u"), p + ".edge_u");
     o.edge_v = r.vector(r.require(j, p, "edge_v"), p + ".edge_v");
-    if (glm::length(glm::cross(o.edge_u, o.edge_v)) == 0.0f) r.fail(p + ".edge_v", "is zero or parallel to edge_u");
+    const float area = glm::length(glm::cross(o.edge_u, o.edge_v));
+    if (area == 0.0f) {
+      r.fail(p + ".edge_v",
+             "is zero or parallel to edge_u, or the edges are so short that their area is 0 in "
+             "single precision");
+    }
+    if (!std::isfinite(area)) r.fail(p + ".edge_v", "with edge_u spans an area beyond single precision (about 1e38)");
     o.material = material_ref(r, r.require(j, p, "material"), p + ".material", scene, named);
     o.name = fmt::format("quad {}", index);
   } else if (type == "mesh") {

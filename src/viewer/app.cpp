@@ -67,6 +67,12 @@ ViewerApp::ViewerApp(const ViewerOptions& o)
   WindowOptions wo;
   wo.width = o.width.value_or(scene_.render.width);
   wo.height = o.height.value_or(scene_.render.height);
+  if (wo.width > kMaxWindowSide || wo.height > kMaxWindowSide) {
+    throw Error(o.scene.string(),
+                fmt::format("render.width x render.height: a window of {}x{} is too large (at most {} "
+                            "a side; --width and --height choose another)",
+                            wo.width, wo.height, kMaxWindowSide));
+  }
   wo.title = "octrace view: " + o.scene.filename().string();
   wo.debug_gl = o.debug_gl;
   window_ = std::make_unique<Window>(wo);

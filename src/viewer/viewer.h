@@ -11,6 +11,9 @@
 
 namespace ot::viewer {
 
+// The largest window side, from the scene or from --width / --height.
+inline constexpr int kMaxWindowSide = 16384;
+
 struct ViewerOptions {
   std::filesystem::path scene;
   std::optional<int> width, height;  // window size; default: the scene's image size
