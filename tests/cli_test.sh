@@ -90,6 +90,10 @@ printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}}\n' > "$T/empty
 "$O" render "$T/empty.json" --out "$T/e2.png" "${small[@]}" 2> "$T/err" || fail "empty scene must render"
 grep -q "no objects" "$T/err" || fail "empty scene: no warning ($(cat "$T/err"))"
 expect_error "diffuse rays of a scene without surfaces" "has no surface" "$O" raycast "$T/empty.json" --rays diffuse
+expect_error "raycast --count with camera rays" "--count: applies to diffuse rays" "$O" raycast "$S" --count 5
+expect_error "raycast --width with diffuse rays" "--width: applies to primary rays" "$O" raycast "$S" --rays diffuse --width 5
+expect_error "more camera rays than a ray set holds" "32768x32768 primary rays are more than" \
+  "$O" raycast "$S" --width 32768 --height 32768
 "$O" bench --quick --scenes "$T/empty.json" --accels octree --no-scaling --no-raycast --no-plots -q --out "$T/bench-empty" \
   && grep -q "empty.json: has no triangles or spheres to measure" "$T/bench-empty/table.md" || fail "bench of an empty scene"
 printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 10]}, "materials": {"m": {}},\n "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}]}\n' > "$T/away.json"

@@ -2,6 +2,7 @@
 // survive packing, the light table is a proper CDF by power.
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "scene/gpu_scene.h"
 #include "shaders/kernels.h"
 #include "support/test_scenes.h"
@@ -52,6 +53,19 @@ TEST(GpuScene, LightsByPower) {
   EXPECT_NEAR(gpu.lights[1].cdf, quad / (quad + sphere), 1e-6);
   EXPECT_EQ(gpu.lights[2].cdf, 1.0f);
   EXPECT_EQ(gpu.lights[2].prim, 4u);  // spheres follow the 4 triangles
+}
+
+TEST(GpuScene, LightPowerBeyondSinglePrecisionIsAnError) {
+  // 1e30 of emission over 2e10 of area: light sampling's total would be inf, every sample NaN.
+  Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+    "materials": {"sun": {"emission": [1e30, 1e30, 1e30]}}, "objects": [
+      {"type": "quad", "origin": [0, 0, 0], "edge_u": [2e5, 0, 0], "edge_v": [0, 2e5, 0], "material": "sun"}]})");
+  try {
+    build_gpu_scene(s);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the lights' total power"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

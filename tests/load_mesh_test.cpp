@@ -57,6 +57,17 @@ TEST(LoadMesh, Gltf) {
   EXPECT_EQ(load_mesh(test::asset("gltf/DamagedHelmet.glb")).faces.size(), 15452u);
 }
 
+TEST(LoadMesh, FilesWithoutMaterialsGetTheDefaultDiffuse) {
+  // assimp makes up a grey of its own per format (0.6 for OBJ, 1.0 for PLY); the scene
+  // format's default is 0.8.
+  for (const char* file : {"quad_face.obj", "tetra_binary.ply"}) {
+    Mesh m = load_mesh(data(file));
+    ASSERT_EQ(m.materials.size(), 1u) << file;
+    EXPECT_EQ(m.materials[0].diffuse, vec3(0.8f)) << file;
+    EXPECT_EQ(m.materials[0].emission, vec3(0.0f)) << file;
+  }
+}
+
 // The message of loading `file`.
 std::string error_of(const std::string& file) {
   try {

@@ -253,8 +253,9 @@ expect "raycast of a bad mesh" error "truncated_binary.ply" "$O" raycast "$(mesh
 # ---- Image sizes: absurd, and beyond the GPU's buffer limit (refused before any big
 # allocation: the run gets 8 GB of address space for a 16384 x 16384 image).
 expect "32768 x 32768 pixels" error "too large" "$O" render "$S" --width 32768 --height 32768 --spp 1 -q --out "$T/img.pfm"
-expect "16384 x 16384 beyond the storage buffer limit" error "GL_MAX_SHADER_STORAGE_BLOCK_SIZE" \
+expect "16384 x 16384 beyond the storage buffer limit" error "it takes a smaller image" \
   bash -c "ulimit -v 8000000; exec \"\$0\" \"\$@\"" "$O" render "$S" --width 16384 --height 16384 --spp 1 -q --out "$T/img.pfm"
+
 
 # ---- Outputs that cannot be written.
 expect "output folder missing" error "folder does not exist" "$O" render "$S" "${small[@]}" --out "$T/no/such/x.png"

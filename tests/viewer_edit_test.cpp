@@ -55,6 +55,16 @@ TEST(ViewerEdit, RotationAndScaleTurnAboutTheCentre) {
   }
 }
 
+TEST(ViewerEdit, ScaleKeepsItsSignAndIsHeldOnlyTowardItsBounds) {
+  // A mirrored axis stays mirrored as it shrinks, down to kMinScale.
+  EXPECT_EQ(clamp_scale(vec3(-1e-5f, 1.05f, 2.0f), vec3(-1.0f, 1.0f, 1.0f)), vec3(-kMinScale, 1.05f, 2.0f));
+  // Smaller than kMinScale to begin with: a drag that shrinks it stops where it was, one
+  // that grows it follows.
+  EXPECT_EQ(clamp_scale(vec3(5e-5f), vec3(1e-4f)), vec3(1e-4f));
+  EXPECT_EQ(clamp_scale(vec3(2e-4f), vec3(1e-4f)), vec3(2e-4f));
+  EXPECT_EQ(clamp_scale(vec3(1e7f, -1e7f, 3.0f), vec3(1.0f)), vec3(kMaxScale, -kMaxScale, 3.0f));
+}
+
 TEST(ViewerEdit, PlaceCentre) {
   const Scene s = bunny_scene();
   const Transform t = place_center(s.objects[0], s.objects[0].transform, vec3(-2.0f, 0.5f, 1.0f));

@@ -28,6 +28,8 @@ struct RaycastFlags {
   AccelFlags accel_flags;
 };
 
+constexpr std::size_t kMaxRays = std::size_t(1) << 26;
+
 }  // namespace
 
 std::function<int()> add_raycast_command(CLI::App& c) {
@@ -36,7 +38,9 @@ std::function<int()> add_raycast_command(CLI::App& c) {
   c.add_option("--rays", f->rays, "primary (camera rays) or diffuse (from random surface points)")
       ->capture_default_str();
   c.add_option("--accel", f->accels, "Accelerators to compare: none, octree, bvh (repeatable)")->capture_default_str();
-  c.add_option("--count", f->count, "Number of diffuse rays")->check(CLI::Range(1, 1 << 26))->capture_default_str();
+  c.add_option("--count", f->count, "Number of diffuse rays")
+      ->check(CLI::Range(std::size_t(1), kMaxRays))
+      ->capture_default_str();
   c.add_option("--width", f->width, "Image width for primary rays (default: the scene's)")->check(CLI::Range(1, 32768));
   c.add_option("--height", f->height, "Image height for primary rays")->check(CLI::Range(1, 32768));
   c.add_option("--seed", f->seed, "Seed of the ray set")->capture_default_str();
@@ -47,13 +51,23 @@ std::function<int()> add_raycast_command(CLI::App& c) {
              "Also trace on the CPU (the shared traversal code, one thread), and count steps and tests per ray");
   c.add_flag("--json", f->json, "Print JSON");
   add_accel_flags(c, f->accel_flags);
-  return [f] {
+  return [f, &c] {
     if (f->rays != "primary" && f->rays != "diffuse") {
       throw Error("--rays", fmt::format("unknown ray set \"{}\" (expected primary or diffuse)", f->rays));
+    }
+    if (f->rays == "primary" && c.count("--count") > 0)
+      throw Error("--count", "applies to diffuse rays (primary rays are one per pixel: --width, --height)");
+    for (const char* flag : {"--width", "--height"}) {
+      if (f->rays == "diffuse" && c.count(flag) > 0)
+        throw Error(flag, "applies to primary rays (diffuse rays are counted by --count)");
     }
     Scene scene = load_scene(f->scene);
     GpuScene gpu = build_gpu_scene(scene);
     int w = f->width > 0 ? f->width : scene.render.width, h = f->height > 0 ? f->height : scene.render.height;
+    if (f->rays == "primary" && static_cast<std::size_t>(w) * static_cast<std::size_t>(h) > kMaxRays) {
+      throw Error("--width x --height",
+                  fmt::format("{}x{} primary rays are more than a ray set holds ({})", w, h, kMaxRays));
+    }
     std::vector<gpu::RayQuery> rays =
         f->rays == "primary" ? make_primary_rays(scene, gpu, w, h, f->seed) : make_diffuse_rays(gpu, f->count, f->seed);
     if (rays.empty()) throw Error(f->scene, "has no surface to cast diffuse rays from");

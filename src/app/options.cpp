@@ -17,8 +17,7 @@ void add_accel_flags(CLI::App& c, AccelFlags& f) {
       ->group("Accelerator tuning");
   c.add_option("--threads", f.octree.threads, "Build threads (0: all cores)")
       ->check(CLI::Range(0, 1024))
-      ->group("Accelerator tuning")
-      ->each([&f](const std::string& v) { f.bvh.threads = std::stoi(v); });
+      ->group("Accelerator tuning");
 }
 
 }  // namespace ot::app

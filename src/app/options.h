@@ -10,7 +10,12 @@ namespace ot::app {
 struct AccelFlags {
   OctreeParams octree;
   BvhParams bvh;
-  AccelParams params() const { return {octree, bvh}; }
+  // --threads (parsed into octree.threads, in any form CLI11 reads, 0x10 too) for both builds.
+  AccelParams params() const {
+    AccelParams p{octree, bvh};
+    p.bvh.threads = octree.threads;
+    return p;
+  }
 };
 
 void add_accel_flags(CLI::App& c, AccelFlags& f);

@@ -7,14 +7,26 @@
 #include "core/error.h"
 
 namespace ot::gpu {
+namespace {
+
+// What to change when a buffer does not fit, by the buffer's name.
+std::string remedy(const std::string& name) {
+  if (name == "octree-node") return "a coarser octree (a larger --octree-leaf or a smaller --octree-depth)";
+  if (name == "BVH-node") return "a smaller scene or a larger --bvh-leaf";
+  if (name == "ray" || name == "hit") return "fewer rays (raycast --count, or a smaller image)";
+  if (name == "accumulation" || name == "object-id" || name == "kept image") return "a smaller image";
+  return "a smaller scene";
+}
+
+}  // namespace
 
 Buffer::Buffer(std::string name, std::size_t bytes, const void* data, const GlInfo& info)
     : bytes_(bytes), name_(std::move(name)) {
   if (info.max_ssbo_bytes > 0 && bytes > static_cast<std::size_t>(info.max_ssbo_bytes)) {
     throw Error(
         fmt::format("the {} buffer needs {:.1f} MiB, more than this GPU's GL_MAX_SHADER_STORAGE_BLOCK_SIZE "
-                    "of {:.1f} MiB ({}); use a smaller scene or image",
-                    name_, bytes / 1048576.0, info.max_ssbo_bytes / 1048576.0, info.renderer));
+                    "of {:.1f} MiB ({}); it takes {}",
+                    name_, bytes / 1048576.0, info.max_ssbo_bytes / 1048576.0, info.renderer, remedy(name_)));
   }
   glGetError();
   glCreateBuffers(1, &id_);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "shaders/kernels.h"
 
 namespace ot {
@@ -111,6 +112,12 @@ GpuScene build_gpu_scene(const Scene& scene) {
   for (const WorldSphere& s : scene.spheres())
     gpu.spheres.push_back({s.center, s.radius, s.material, s.object, 0u, 0u});
   build_lights(gpu);
+  // Light sampling divides by the total in single precision (lights.glsl).
+  if (!std::isfinite(gpu.light_power)) {
+    throw Error(scene.file.string(),
+                "the lights' total power (emission luminance x area) is beyond single precision "
+                "(about 3e38): lower the emission or the emitters' size");
+  }
   return gpu;
 }
 

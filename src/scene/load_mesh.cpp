@@ -100,11 +100,15 @@ vec3 color(const aiMaterial& m, const char* key, unsigned type, unsigned index, 
   return {c.r, c.g, c.b};
 }
 
-MeshMaterial convert_material(const aiMaterial& m, unsigned index) {
+// `ply`: the file is PLY, which has no materials; assimp gives it an unnamed white one.
+MeshMaterial convert_material(const aiMaterial& m, unsigned index, bool ply) {
   MeshMaterial out;
   aiString name;
-  out.name =
-      m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0 ? name.C_Str() : fmt::format("material{}", index);
+  const bool named = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0;
+  out.name = named ? name.C_Str() : fmt::format("material{}", index);
+  // What assimp makes up for a file without materials (its grey differs by format: 0.6
+  // for OBJ, white for PLY): the scene format's default diffuse instead.
+  if (out.name == AI_DEFAULT_MATERIAL_NAME || (ply && !named)) return {out.name, vec3(0.8f), vec3(0.0f)};
   out.diffuse = color(m, AI_MATKEY_BASE_COLOR, color(m, AI_MATKEY_COLOR_DIFFUSE, vec3(0.8f)));
   out.emission = color(m, AI_MATKEY_COLOR_EMISSIVE, vec3(0.0f));
   float strength = 1.0f;
@@ -115,8 +119,8 @@ MeshMaterial convert_material(const aiMaterial& m, unsigned index) {
 }
 
 // Triangles with the same three corners in the same cyclic order as an earlier one (a
-// reversed copy is a back face, not a repeat); faces with coinciding corners are left to
-// the degenerate-triangle count.
+// reversed copy is a back face, not a repeat); faces of no area (coinciding or collinear
+// corners) are left to the degenerate-triangle count.
 std::size_t count_repeated_faces(const Mesh& mesh) {
   using Key = std::array<std::uint32_t, 9>;
   std::vector<Key> keys;
@@ -126,7 +130,9 @@ std::size_t count_repeated_faces(const Mesh& mesh) {
     for (int k = 0; k < 3; ++k) {
       for (int c = 0; c < 3; ++c) std::memcpy(&corner[k][c], &mesh.positions[f[k]][c], sizeof(float));
     }
-    if (corner[0] == corner[1] || corner[1] == corner[2] || corner[0] == corner[2]) continue;
+    const vec3 p0 = mesh.positions[f[0]];
+    const float area = glm::length(glm::cross(mesh.positions[f[1]] - p0, mesh.positions[f[2]] - p0));
+    if (!(area > 0.0f) || !std::isfinite(area)) continue;
     int first = 0;
     for (int k = 1; k < 3; ++k) {
       if (corner[k] < corner[first]) first = k;
@@ -143,11 +149,31 @@ std::size_t count_repeated_faces(const Mesh& mesh) {
   return repeated;
 }
 
+bool is_ply(const std::string& file) {
+  const std::string f = lower(file);
+  return f.ends_with(".ply") || f.ends_with(".ply.gz");
+}
+
+// Whether a material has colour or emission textures, which octrace does not use.
+bool has_textures(const aiMaterial& m) {
+  return m.GetTextureCount(aiTextureType_BASE_COLOR) + m.GetTextureCount(aiTextureType_DIFFUSE) +
+             m.GetTextureCount(aiTextureType_EMISSIVE) + m.GetTextureCount(aiTextureType_EMISSION_COLOR) >
+         0;
+}
+
 Mesh convert(const aiScene& scene, const std::string& name) {
   Mesh mesh;
+  std::size_t textured = 0;
   for (unsigned i = 0; i < scene.mNumMaterials; ++i) {
     if (!scene.mMaterials || !scene.mMaterials[i]) throw Error(name, "the importer returned a broken material");
-    mesh.materials.push_back(convert_material(*scene.mMaterials[i], i));
+    mesh.materials.push_back(convert_material(*scene.mMaterials[i], i, is_ply(name)));
+    textured += has_textures(*scene.mMaterials[i]) ? 1 : 0;
+  }
+  if (textured > 0) {
+    warn(
+        fmt::format("{}: the textures of {} material(s) are not used (octrace has none): colour and emission come "
+                    "from the materials' factors",
+                    name, textured));
   }
   if (mesh.materials.empty()) mesh.materials.push_back({"default", vec3(0.8f), vec3(0.0f)});
   bool all_normals = scene.mNumMeshes > 0;

@@ -186,7 +186,9 @@ void ViewerApp::frame(double dt) {
     trace();
     read_timers();
     update_rates();
-    if (screenshot_requested_) screenshot();
+    // A screenshot is of the full-size image: asked for while a moving view shows a
+    // preview, it is taken once the image is back at full size with a sample.
+    if (screenshot_requested_ && divisor_ == 1 && renderer_->samples() >= 1) screenshot();
   }
   draw();
 }

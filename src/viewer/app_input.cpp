@@ -169,7 +169,7 @@ void ViewerApp::handle_drag(const DragStep& step) {
     }
     case Drag::Scale: {
       Transform t = grab_.start;
-      t.scale = glm::max(t.scale * std::exp(-step.total.y * kScalePerPixel), vec3(kMinScale));
+      t.scale = clamp_scale(t.scale * std::exp(-step.total.y * kScalePerPixel), grab_.start.scale);
       wanted_.transforms[grab_.object] = keep_point(grab_.start, t, local_center(scene_.objects[grab_.object]));
       return;
     }

@@ -3,8 +3,18 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace ot::viewer {
+
+vec3 clamp_scale(vec3 wanted, vec3 start) {
+  vec3 out;
+  for (int i = 0; i < 3; ++i) {
+    const float lo = std::min(kMinScale, std::abs(start[i])), hi = std::max(kMaxScale, std::abs(start[i]));
+    out[i] = std::copysign(std::clamp(std::abs(wanted[i]), lo, hi), wanted[i]);
+  }
+  return out;
+}
 
 vec3 local_center(const Object& o) {
   switch (o.kind) {

@@ -14,6 +14,12 @@
 namespace ot::viewer {
 
 inline constexpr float kMinScale = 1e-3f;
+inline constexpr float kMaxScale = 1e6f;
+
+// An edited scale: each factor keeps the sign of `wanted` (a mirrored axis stays mirrored)
+// and its size stays in [kMinScale, kMaxScale], or, where `start` already lies beyond a
+// bound, is not pushed past `start` toward it (a tiny object is not made bigger by a drag).
+vec3 clamp_scale(vec3 wanted, vec3 start);
 
 // The centre of the object's bounds in its own coordinates (before its transform).
 vec3 local_center(const Object& object);

@@ -79,8 +79,8 @@ void transform_editor(const Object& o, Transform& t, float speed) {
   Transform edited = t;
   if (drag3("rotation (deg)", edited.rotate_deg, 0.5f)) t = keep_point(t, edited, local_center(o));
   edited = t;
-  if (drag3("scale", edited.scale, 0.005f, kMinScale, 1e6f)) {
-    edited.scale = glm::max(edited.scale, vec3(kMinScale));
+  if (drag3("scale", edited.scale, 0.005f, -kMaxScale, kMaxScale)) {  // negative: mirrored
+    edited.scale = clamp_scale(edited.scale, t.scale);
     t = keep_point(t, edited, local_center(o));
   }
 }
