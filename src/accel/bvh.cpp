@@ -75,8 +75,8 @@ public:
 private:
   // One pass over the node's primitives bins their centroids along all three axes at
   // once; then a sweep per axis prices each of the bins - 1 planes by SAH. Small nodes
-  // use fewer bins (no more than they have primitives). Bins come from the centroids'
-  // fraction of the extent, never from bins / extent, which overflows for a tiny extent.
+  // use fewer bins (no more than they have primitives). An axis is binned only where
+  // bins / extent is finite (a tiny extent overflows it), and bin indices are clamped.
   Split find_split(std::size_t begin, std::size_t end, const Aabb& centroids) const {
     constexpr int kMaxBins = 64;
     const std::size_t count_all = end - begin;
@@ -90,12 +90,15 @@ private:
     for (auto& axis_bins : bin) {
       for (int b = 0; b < bins; ++b) axis_bins[b] = {vec3(kInf), vec3(-kInf), 0u};
     }
-    const vec3 extent = centroids.max - centroids.min;
-    const auto splittable = [&](int axis) { return extent[axis] > 0.0f && std::isfinite(extent[axis]); };
+    vec3 scale(0.0f);  // bins per unit of each axis; 0: the axis is not split
+    for (int axis = 0; axis < 3; ++axis) {
+      const float extent = centroids.max[axis] - centroids.min[axis];
+      const float s = static_cast<float>(bins) / extent;
+      scale[axis] = extent > 0.0f && std::isfinite(extent) && std::isfinite(s) ? s : 0.0f;
+    }
     const auto bin_of = [&](const vec3& c, int axis) {
-      if (!splittable(axis)) return 0;
-      float f = (c[axis] - centroids.min[axis]) / extent[axis] * static_cast<float>(bins);
-      return f >= 0.0f ? std::min(bins - 1, static_cast<int>(std::min(f, static_cast<float>(bins)))) : 0;
+      const float f = (c[axis] - centroids.min[axis]) * scale[axis];
+      return static_cast<int>(std::clamp(f, 0.0f, static_cast<float>(bins - 1)));
     };
     for (std::size_t i = begin; i < end; ++i) {
       const Prim& p = prims_[i];
@@ -109,7 +112,7 @@ private:
     }
     Split best;
     for (int axis = 0; axis < 3; ++axis) {
-      if (!splittable(axis)) continue;
+      if (scale[axis] == 0.0f) continue;
       // Sweep from the right for the cost of the right side of each plane.
       std::array<float, kMaxBins> right_cost;
       Aabb acc;
@@ -126,8 +129,7 @@ private:
         count += bin[axis][b].count;
         float cost = (count ? acc.surface_area() * static_cast<float>(count) : 0.0f) + right_cost[b + 1];
         if (count > 0 && count < count_all && cost < best.cost) {
-          best = {axis, centroids.min[axis] + extent[axis] * (static_cast<float>(b + 1) / static_cast<float>(bins)),
-                  cost};
+          best = {axis, centroids.min[axis] + static_cast<float>(b + 1) / scale[axis], cost};
         }
       }
     }
