@@ -20,6 +20,12 @@ inline constexpr float kInf = std::numeric_limits<float>::infinity();
 
 inline bool finite(vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 inline float max_component(vec3 v) { return std::max(v.x, std::max(v.y, v.z)); }
+// A triangle that can never be hit: a corner not finite, or an area that is 0, NaN or inf
+// in single precision. Such triangles are counted and kept out of every accelerator.
+inline bool degenerate_triangle(vec3 a, vec3 b, vec3 c) {
+  const float area = 0.5f * glm::length(glm::cross(b - a, c - a));
+  return !(finite(a) && finite(b) && finite(c) && std::isfinite(area) && area > 0.0f);
+}
 inline float min_component(vec3 v) { return std::min(v.x, std::min(v.y, v.z)); }
 
 // Axis-aligned box; an empty box has min > max.

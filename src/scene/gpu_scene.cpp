@@ -21,12 +21,9 @@ bool encode_normals(const WorldTriangle& t, gpu::TriangleNormals& out) {
 }
 
 gpu::Triangle convert_triangle(const WorldTriangle& t, bool& degenerate) {
-  vec3 e1 = t.p[1] - t.p[0];
-  vec3 e2 = t.p[2] - t.p[0];
-  float area = 0.5f * glm::length(glm::cross(e1, e2));
-  degenerate = !(finite(t.p[0]) && finite(t.p[1]) && finite(t.p[2]) && std::isfinite(area) && area > 0.0f);
+  degenerate = degenerate_triangle(t.p[0], t.p[1], t.p[2]);
   if (degenerate) return {vec3(0.0f), t.material, vec3(0.0f), t.object, vec3(0.0f), 0u};
-  return {t.p[0], t.material, e1, t.object, e2, 0u};
+  return {t.p[0], t.material, t.p[1] - t.p[0], t.object, t.p[2] - t.p[0], 0u};
 }
 
 void write_triangle(GpuScene& gpu, const WorldTriangle& t, std::size_t i) {

@@ -130,9 +130,7 @@ std::size_t count_repeated_faces(const Mesh& mesh) {
     for (int k = 0; k < 3; ++k) {
       for (int c = 0; c < 3; ++c) std::memcpy(&corner[k][c], &mesh.positions[f[k]][c], sizeof(float));
     }
-    const vec3 p0 = mesh.positions[f[0]];
-    const float area = glm::length(glm::cross(mesh.positions[f[1]] - p0, mesh.positions[f[2]] - p0));
-    if (!(area > 0.0f) || !std::isfinite(area)) continue;
+    if (degenerate_triangle(mesh.positions[f[0]], mesh.positions[f[1]], mesh.positions[f[2]])) continue;
     int first = 0;
     for (int k = 1; k < 3; ++k) {
       if (corner[k] < corner[first]) first = k;
@@ -164,9 +162,10 @@ bool has_textures(const aiMaterial& m) {
 Mesh convert(const aiScene& scene, const std::string& name) {
   Mesh mesh;
   std::size_t textured = 0;
+  const bool ply = is_ply(name);
   for (unsigned i = 0; i < scene.mNumMaterials; ++i) {
     if (!scene.mMaterials || !scene.mMaterials[i]) throw Error(name, "the importer returned a broken material");
-    mesh.materials.push_back(convert_material(*scene.mMaterials[i], i, is_ply(name)));
+    mesh.materials.push_back(convert_material(*scene.mMaterials[i], i, ply));
     textured += has_textures(*scene.mMaterials[i]) ? 1 : 0;
   }
   if (textured > 0) {
