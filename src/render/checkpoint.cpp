@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 #include <span>
 
 #include "core/atomic_file.h"
@@ -39,8 +40,9 @@ std::uint64_t hash_text(const std::string& text) { return fnv1a(text.data(), tex
 std::uint64_t hash_scene(const std::string& text, const Scene& scene) {
   std::uint64_t h = hash_text(text);
   const auto bytes = [&h](const auto& v) { h = fnv1a(v.data(), v.size() * sizeof(v[0]), h); };
+  std::set<const Mesh*> hashed;  // a mesh file loaded once for many objects is hashed once
   for (const Object& o : scene.objects) {
-    if (!o.mesh) continue;
+    if (!o.mesh || !hashed.insert(o.mesh.get()).second) continue;
     bytes(o.mesh->positions);
     bytes(o.mesh->normals);
     bytes(o.mesh->faces);
@@ -153,7 +155,7 @@ Checkpoint merge_checkpoints(const std::vector<Checkpoint>& parts, const std::ve
       throw Error(name, fmt::format("is {}x{}, {} is {}x{}", p.width, p.height, names[0], out.width, out.height));
     }
     if (p.scene_hash != out.scene_hash)
-      throw Error(name, fmt::format("was rendered from another scene file than {}", names[0]));
+      throw Error(name, fmt::format("was rendered from another scene (its file or its meshes) than {}", names[0]));
     if (p.max_depth != out.max_depth)
       throw Error(name, fmt::format("has max_depth {}, {} has {}", p.max_depth, names[0], out.max_depth));
     out.seeds.insert(out.seeds.end(), p.seeds.begin(), p.seeds.end());

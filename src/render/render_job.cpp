@@ -55,7 +55,8 @@ Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t s
   const std::string name = job.resume.string();
   const RenderSettings& r = scene.render;
   if (c.scene_hash != scene_hash)
-    throw Error(name, fmt::format("was rendered from a different scene file than {}", job.scene.string()));
+    throw Error(
+        name, fmt::format("was rendered from a different scene (its file or its meshes) than {}", job.scene.string()));
   if (c.width != static_cast<std::uint32_t>(r.width) || c.height != static_cast<std::uint32_t>(r.height)) {
     throw Error(name, fmt::format("is {}x{}, the render is {}x{}", c.width, c.height, r.width, r.height));
   }
