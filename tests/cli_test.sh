@@ -136,7 +136,7 @@ expect_error "merge into a missing folder" "its folder does not exist" \
 mkfifo "$T/fifo"
 expect_error "stats into a pipe" "is not a regular file" "$O" render "$S" --out "$T/p.png" --stats "$T/fifo" "${small[@]}"
 mkdir -p "$T/dump/pathtrace_none_storage.comp"
-expect_error "a shader dump onto a folder" "pathtrace_none_storage.comp: cannot write" "$O" shaders --dump "$T/dump"
+expect_error "a shader dump onto a folder" "pathtrace_none_storage.comp: is not a regular file" "$O" shaders --dump "$T/dump"
 expect_error "a shader dump into a file" "cannot make this folder" "$O" shaders --dump "$T/fifo"
 printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "render": {"width": 32768, "height": 32768}}\n' > "$T/wide.json"
 expect_error "a window wider than a window can be" "render.width x render.height: a window of 32768x32768" "$O" view "$T/wide.json"

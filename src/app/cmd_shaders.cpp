@@ -7,19 +7,21 @@
 #include <fstream>
 
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "gpu/shader_source.h"
 
 namespace ot::app {
 namespace {
 
-// Writes and closes the file, then checks that every byte went: a folder or a full device
-// in its place is an error, not a listed file.
+// Writes the file atomically, checking that every byte went, and lists it.
 void write_text(const std::filesystem::path& out, const std::string& text) {
-  std::ofstream file(out, std::ios::binary);
-  file << text;
-  file.close();
-  if (!file) throw Error(out.string(), "cannot write");
+  write_atomically(out, [&](const std::filesystem::path& tmp) {
+    std::ofstream file(tmp, std::ios::binary);
+    file << text;
+    file.close();
+    if (!file) throw Error(out.string(), "cannot write");
+  });
   std::printf("%s\n", out.c_str());
 }
 

@@ -40,6 +40,10 @@ void write_atomically(const std::filesystem::path& requested,
   const std::filesystem::path tmp = temporary_for(target);
   auto dir = folder_of(target);
   if (!std::filesystem::is_directory(dir, ec)) throw Error(target.string(), "its folder does not exist");
+  // Renaming over a folder fails, over a device or a pipe it would replace it.
+  const std::filesystem::file_status status = std::filesystem::status(target, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw Error(requested.string(), "is not a regular file (a folder, a device or a pipe): give a file");
   try {
     write(tmp);
   } catch (...) {

@@ -9,7 +9,8 @@
 namespace ot {
 
 // `write` receives the temporary path to fill; throws ot::Error naming the target on failure.
-// A target that is a symbolic link is written where the link points.
+// A target that is a symbolic link is written where the link points; one that exists and
+// is no regular file (a folder, a device, a pipe) is refused.
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write);
 
