@@ -179,6 +179,23 @@ TEST(SceneJson, MeshErrorsNameTheMeshFileAndTheObject) {
   std::string msg = error_of("{" + kCam + R"(, "objects": [{"type": "mesh", "file": "no-such-file.obj"}]})");
   EXPECT_NE(msg.find("no-such-file.obj: mesh file not found"), std::string::npos) << msg;
   EXPECT_NE(msg.find("objects[0]"), std::string::npos) << msg;
+  // A mesh named like its scene (its path starts with the scene's) still gets the context,
+  // and the scene's own errors get none.
+  const auto dir = std::filesystem::temp_directory_path() / "octrace-mesh-context";
+  std::filesystem::create_directories(dir);
+  const auto scene = dir / "a.json";
+  std::ofstream(scene) << "{" << kCam << R"(, "objects": [{"type": "mesh", "file": "a.json.obj"}]})";
+  try {
+    load_scene(scene);
+    ADD_FAILURE() << "a missing mesh loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("a.json.obj: mesh file not found (loaded for objects[0] in "),
+              std::string::npos)
+        << e.what();
+  }
+  msg = error_of("{" + kCam + R"(, "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": -1}]})");
+  EXPECT_EQ(msg.find("loaded for"), std::string::npos) << msg;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SceneJson, MeshWithoutMaterialKeepsTheFilesMaterials) {
@@ -193,6 +210,27 @@ TEST(SceneJson, MeshWithoutMaterialKeepsTheFilesMaterials) {
   }
   EXPECT_TRUE(found_light);
   EXPECT_TRUE(found_red);
+}
+
+// A missing MTL file matters only where the file's materials are used: a scene that gives
+// the mesh its own material hears nothing of it, one that does not is warned once.
+TEST(SceneJson, MaterialFileWarningsOnlyWhereTheFilesMaterialsAreUsed) {
+  const std::string mesh = std::string(OCTRACE_TEST_DATA_DIR) + "/bad/missing_mtl.obj";
+  const auto warnings_of = [&](const std::string& objects) {
+    testing::internal::CaptureStderr();
+    test::scene_from_json("{" + kCam + R"(, "materials": {"grey": {"type": "diffuse"}}, "objects": [)" + objects +
+                          "]}");
+    return testing::internal::GetCapturedStderr();
+  };
+  const std::string own = R"({"type": "mesh", "file": ")" + mesh + R"(", "material": "grey"})";
+  const std::string files = R"({"type": "mesh", "file": ")" + mesh + R"("})";
+  EXPECT_EQ(warnings_of(own), "");
+  const std::string warned = warnings_of(own + ", " + files + ", " + files);
+  const std::string expected = "missing_mtl.obj: loaded, but the importer reported ";
+  const std::size_t at = warned.find(expected);
+  ASSERT_NE(at, std::string::npos) << warned;
+  EXPECT_NE(warned.find("with its materials; the first:"), std::string::npos) << warned;
+  EXPECT_EQ(warned.find(expected, at + 1), std::string::npos) << "warned twice: " << warned;
 }
 
 TEST(SceneJson, FileErrors) {

@@ -15,8 +15,12 @@ struct GpuScene {
   std::vector<gpu::Sphere> spheres;
   std::vector<gpu::Material> materials;
   std::vector<gpu::Light> lights;
-  float light_power = 0.0f;      // sum of area x luminance over lights
-  std::uint32_t degenerate = 0;  // zero-area, NaN or infinite triangles, stored unhittable
+  float light_power = 0.0f;  // sum of area x luminance over lights
+  // Zero-area, NaN or infinite triangles, stored unhittable (all-zero edges). They keep
+  // their slots so that primitive ids stay the scene's triangle indices: an object's edit
+  // rewrites its range in place, and an edit may make a triangle degenerate or whole again.
+  // The accelerators never reference them; only brute force tests them (and rejects them).
+  std::uint32_t degenerate = 0;
 
   std::uint32_t prim_count() const { return static_cast<std::uint32_t>(triangles.size() + spheres.size()); }
   // Bytes of the arrays above as uploaded (the accelerator's come on top).

@@ -169,7 +169,7 @@ Mesh convert(const aiScene& scene, const std::string& name) {
     textured += has_textures(*scene.mMaterials[i]) ? 1 : 0;
   }
   if (textured > 0) {
-    warn(
+    mesh.material_warnings.push_back(
         fmt::format("{}: the textures of {} material(s) are not used (octrace has none): colour and emission come "
                     "from the materials' factors",
                     name, textured));
@@ -228,11 +228,18 @@ Mesh convert(const aiScene& scene, const std::string& name) {
 }
 
 // What assimp logs as warnings and errors while it imports one file. An import that
-// succeeds anyway (faces dropped, a missing MTL file, ...) gets a warning saying so.
+// succeeds anyway (faces dropped, a missing MTL file, ...) gets a warning saying so. The
+// messages about the file's materials (a missing MTL file, an unknown material) are kept
+// apart: they matter only to a scene that uses the file's materials.
 struct ImporterMessages {
-  std::size_t count = 0;
-  std::string first;
+  struct Kind {
+    std::size_t count = 0;
+    std::string first;
+  };
+  Kind geometry, materials;
 };
+
+bool about_materials(const std::string& message) { return lower(message).find("material") != std::string::npos; }
 
 class MessageStream : public Assimp::LogStream {
 public:
@@ -241,15 +248,16 @@ public:
     // assimp logs this as an error for valid OBJ files whose faces come before any "o" or
     // "g" line; it loses nothing.
     if (std::strstr(message, "No object detected to attach a new mesh instance")) return;
-    if (out_->count++ > 0) return;
     std::string m = message;
+    ImporterMessages::Kind& kind = about_materials(m) ? out_->materials : out_->geometry;
+    if (kind.count++ > 0) return;
     // "Warn,  T0: text" / "Error, T0: text"
     if (auto colon = m.find(": "); colon != std::string::npos && colon < 16) m.erase(0, colon + 2);
     std::replace(m.begin(), m.end(), '\n', ' ');
     std::replace(m.begin(), m.end(), '\r', ' ');
     while (!m.empty() && m.back() == ' ') m.pop_back();
     if (m.size() > 200) m = m.substr(0, 197) + "...";
-    out_->first = m;
+    kind.first = m;
   }
 
 private:
@@ -278,12 +286,16 @@ private:
   bool owned_ = false;
 };
 
+std::string importer_report(const std::string& name, const ImporterMessages::Kind& kind, const char* what) {
+  return fmt::format("{}: loaded, but the importer reported {} problem{}{}; the first: {}", name, kind.count,
+                     kind.count == 1 ? "" : "s", what, kind.first);
+}
+
 Mesh convert_and_report(const aiScene& scene, const std::string& name, const ImporterMessages& messages) {
   Mesh mesh = convert(scene, name);
-  if (messages.count > 0) {
-    warn(fmt::format("{}: loaded, but the importer reported {} problem{}; the first: {}", name, messages.count,
-                     messages.count == 1 ? "" : "s", messages.first));
-  }
+  if (messages.geometry.count > 0) warn(importer_report(name, messages.geometry, ""));
+  if (messages.materials.count > 0)
+    mesh.material_warnings.push_back(importer_report(name, messages.materials, " with its materials"));
   return mesh;
 }
 
@@ -398,6 +410,8 @@ std::string serialize(const Mesh& m) {
     w.put(mm.diffuse);
     w.put(mm.emission);
   }
+  w.put<std::uint64_t>(m.material_warnings.size());
+  for (const std::string& warning : m.material_warnings) w.put_string(warning);
   return w.bytes();
 }
 
@@ -420,6 +434,9 @@ Mesh deserialize(const std::string& bytes, const std::string& name) {
     mm.emission = r.get<vec3>();
     m.materials.push_back(mm);
   }
+  auto warnings = r.get<std::uint64_t>();
+  if (warnings > 16) throw Error(name, "the mesh importer process sent a malformed answer");
+  for (std::uint64_t i = 0; i < warnings; ++i) m.material_warnings.push_back(r.get_string());
   return m;
 }
 

@@ -21,6 +21,9 @@ struct Mesh {
   std::vector<glm::uvec3> faces;
   std::vector<std::uint32_t> face_material;  // index into materials, one per face
   std::vector<MeshMaterial> materials;       // at least one
+  // Problems with the file's materials (a missing MTL file, unused textures): warnings for
+  // a scene that uses them, and nothing to one that gives the mesh a material of its own.
+  std::vector<std::string> material_warnings;
 };
 
 // Loads OBJ (+MTL), PLY (ASCII, binary, gzipped), glTF 2.0 (.gltf/.glb) and the other

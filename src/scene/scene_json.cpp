@@ -298,8 +298,24 @@ Transform read_transform(const Reader& r, const json& j, const std::string& p) {
   return t;
 }
 
+// A mesh file's own error keeps its name first and says which object asked for it.
+std::shared_ptr<const Mesh> load_object_mesh(const std::filesystem::path& mesh_file, const std::string& p,
+                                             const std::filesystem::path& scene_file) {
+  try {
+    Mesh loaded = load_mesh(mesh_file);
+    sort_faces_spatially(loaded);
+    return std::make_shared<const Mesh>(std::move(loaded));
+  } catch (const Error& e) {
+    throw Error(fmt::format("{} (loaded for {} in {})", e.what(), p, scene_file.string()));
+  }
+}
+
 struct MeshCache {
-  std::map<std::filesystem::path, std::shared_ptr<const Mesh>> meshes;
+  struct Entry {
+    std::shared_ptr<const Mesh> mesh;
+    bool warned = false;  // its material warnings were given
+  };
+  std::map<std::filesystem::path, Entry> meshes;
 };
 
 Object read_object(const Reader& r, const json& j, const std::string& p, Scene& scene, std::size_t named,
@@ -343,15 +359,16 @@ Object read_object(const Reader& r, const json& j, const std::string& p, Scene& 
     o.file = scene.file.parent_path() / file;
     if (const json* m = r.find(j, "material")) o.material = material_ref(r, *m, p + ".material", scene, named);
     if (const json* t = r.find(j, "transform")) o.transform = read_transform(r, *t, p + ".transform");
-    auto& mesh = cache.meshes[o.file];
-    if (!mesh) {
-      Mesh loaded = load_mesh(o.file);
-      sort_faces_spatially(loaded);
-      mesh = std::make_shared<const Mesh>(std::move(loaded));
-    }
+    MeshCache::Entry& entry = cache.meshes[o.file];
+    if (!entry.mesh) entry.mesh = load_object_mesh(o.file, p, scene.file);
+    const auto& mesh = entry.mesh;
     o.mesh = mesh;
     o.name = o.file.filename().string();
     if (o.material == kNoMaterial) {
+      if (!entry.warned) {
+        for (const std::string& w : mesh->material_warnings) warn(w);
+        entry.warned = true;
+      }
       o.mesh_material_base = static_cast<std::uint32_t>(scene.materials.size());
       for (const MeshMaterial& mm : mesh->materials) {
         Material m;
@@ -396,13 +413,7 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file) {
     MeshCache cache;
     for (std::size_t i = 0; i < j->size(); ++i) {
       std::string p = fmt::format("objects[{}]", i);
-      try {
-        scene.objects.push_back(read_object(r, (*j)[i], p, scene, named, cache, static_cast<int>(i)));
-      } catch (const Error& e) {
-        if (std::string(e.what()).rfind(file.string(), 0) == 0) throw;
-        // A mesh file's own error: keep its name first, and say which object asked for it.
-        throw Error(fmt::format("{} (loaded for {} in {})", e.what(), p, file.string()));
-      }
+      scene.objects.push_back(read_object(r, (*j)[i], p, scene, named, cache, static_cast<int>(i)));
     }
   }
   scene.build_world();
