@@ -25,6 +25,25 @@ TEST(Bsdf, FresnelGrazingAndTotalInternalReflection) {
   EXPECT_LT(f.fresnel_dielectric(-within, 1.5f), 1.0f);
 }
 
+// Against the textbook forms of the s- and p-polarised reflectances (in double), and at
+// Brewster's angle, where the p-polarised part vanishes.
+TEST(Bsdf, FresnelMatchesTheTextbookReflectances) {
+  const double eta = 1.5;
+  const auto textbook = [eta](double deg) {
+    double ci = std::cos(deg * M_PI / 180.0), st = std::sin(deg * M_PI / 180.0) / eta, ct = std::sqrt(1.0 - st * st);
+    double rs = (ci - eta * ct) / (ci + eta * ct), rp = (ct - eta * ci) / (ct + eta * ci);
+    return std::pair{0.5 * (rs * rs + rp * rp), 0.5 * rs * rs};
+  };
+  for (double deg : {20.0, 45.0, 70.0, 85.0}) {
+    EXPECT_NEAR(f.fresnel_dielectric(static_cast<float>(std::cos(deg * M_PI / 180.0)), 1.5f), textbook(deg).first, 2e-6)
+        << deg;
+  }
+  EXPECT_NEAR(textbook(45.0).first, 0.0502, 1e-4);
+  const double brewster = std::atan(eta) * 180.0 / M_PI;  // 56.3 degrees
+  EXPECT_NEAR(f.fresnel_dielectric(static_cast<float>(std::cos(std::atan(eta))), 1.5f), textbook(brewster).second,
+              2e-6);
+}
+
 TEST(Bsdf, FresnelIsReciprocal) {
   // The same pair of directions seen from either side reflects the same fraction.
   for (float deg = 0.0f; deg < 89.0f; deg += 7.0f) {

@@ -55,6 +55,19 @@ TEST(GpuScene, LightsByPower) {
   EXPECT_EQ(gpu.lights[2].prim, 4u);  // spheres follow the 4 triangles
 }
 
+// A light's power weighs its emission by luminance (Rec. 709: 0.2126 R + 0.7152 G + 0.0722 B).
+TEST(GpuScene, LightPowerWeighsColoursByLuminance) {
+  Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+    "materials": {"red": {"emission": [1, 0, 0]}, "blue": {"emission": [0, 0, 1]}},
+    "objects": [
+      {"type": "quad", "origin": [0, 0, 0], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0], "material": "red"},
+      {"type": "quad", "origin": [0, 0, 1], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0], "material": "blue"}]})");
+  GpuScene gpu = build_gpu_scene(s);
+  ASSERT_EQ(gpu.lights.size(), 4u);
+  EXPECT_NEAR(gpu.light_power, 0.2126 + 0.0722, 1e-6);
+  EXPECT_NEAR(gpu.lights[1].cdf, 0.2126 / (0.2126 + 0.0722), 1e-6);
+}
+
 TEST(GpuScene, LightPowerBeyondSinglePrecisionIsAnError) {
   // 1e30 of emission over 2e10 of area: light sampling's total would be inf, every sample NaN.
   Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},

@@ -78,6 +78,21 @@ TEST(Image, PngIsToneMappedSrgb) {
   stbi_image_free(data);
 }
 
+TEST(Image, PngStoresTheTopRowFirst) {
+  Image img(1, 3);
+  img.at(0, 0) = vec3(1.0f);  // the top row
+  write_image(temp("octrace-rows.png"), img, ToneMap::Clamp, 0.0f);
+  int w = 0, h = 0, n = 0;
+  unsigned char* data = stbi_load(temp("octrace-rows.png").c_str(), &w, &h, &n, 3);
+  ASSERT_NE(data, nullptr);
+  EXPECT_EQ(h, 3);
+  EXPECT_EQ(data[0], 255);
+  EXPECT_EQ(data[3], 0);
+  EXPECT_EQ(data[6], 0);
+  stbi_image_free(data);
+  std::filesystem::remove(temp("octrace-rows.png"));
+}
+
 TEST(Image, WritesAreAtomicAndCheckTheirTarget) {
   auto target = temp("octrace-atomic.pfm");
   write_image(target, gradient());

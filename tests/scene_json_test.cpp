@@ -145,6 +145,11 @@ TEST(SceneJson, AbsurdValues) {
             std::string::npos);
   EXPECT_NE(error_of("{" + kCam + R"(, "materials": {"m": {"type": "mirror", "ior": 1.5}}})").find("only glass"),
             std::string::npos);
+  for (const char* ior : {"0", "-1.5", "1e-4", "101"}) {
+    const std::string msg =
+        error_of("{" + kCam + R"(, "materials": {"m": {"type": "glass", "ior": )" + std::string(ior) + "}}}");
+    EXPECT_NE(msg.find("materials.m.ior"), std::string::npos) << ior << ": " << msg;
+  }
   EXPECT_NE(
       error_of("{" + kCam + R"(, "materials": {"m": {"type": "metal"}}})").find("unknown material type \"metal\""),
       std::string::npos);

@@ -2,6 +2,9 @@
 // triangles facing edge_u x edge_v, and moving objects after loading.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "support/test_scenes.h"
 
 namespace ot {
@@ -24,6 +27,58 @@ TEST(Scene, TransformOrder) {
   Transform z;
   z.rotate_deg = vec3(0, 0, 90);
   expect_near(vec3(z.matrix() * vec4(1, 0, 0, 1)), vec3(0, 1, 0));
+}
+
+// All three rotations at once, against rotations written out by hand: X first, then Y, then Z.
+TEST(Scene, TransformOrderWithEveryAngle) {
+  const auto rad = [](float deg) { return deg * static_cast<float>(M_PI) / 180.0f; };
+  const auto rot_x = [](vec3 p, float a) {
+    return vec3(p.x, std::cos(a) * p.y - std::sin(a) * p.z, std::sin(a) * p.y + std::cos(a) * p.z);
+  };
+  const auto rot_y = [](vec3 p, float a) {
+    return vec3(std::cos(a) * p.x + std::sin(a) * p.z, p.y, -std::sin(a) * p.x + std::cos(a) * p.z);
+  };
+  const auto rot_z = [](vec3 p, float a) {
+    return vec3(std::cos(a) * p.x - std::sin(a) * p.y, std::sin(a) * p.x + std::cos(a) * p.y, p.z);
+  };
+  Transform t;
+  t.scale = vec3(2, 3, 4);
+  t.rotate_deg = vec3(30, 40, 50);
+  t.translate = vec3(10, 20, 30);
+  const vec3 p(1, -2, 0.5f);
+  const vec3 expected = rot_z(rot_y(rot_x(p * t.scale, rad(30)), rad(40)), rad(50)) + t.translate;
+  expect_near(vec3(t.matrix() * vec4(p, 1)), expected);
+}
+
+// A face whose vertex normals are its face normal keeps them its face normal under a
+// non-uniform scale (the inverse transpose; the matrix itself would tilt them).
+TEST(Scene, FlatNormalsStayFaceNormalsUnderNonUniformScale) {
+  const auto obj = std::filesystem::temp_directory_path() / "octrace-flat-normals.obj";
+  std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 1\nvn 0 -0.70710678 0.70710678\nf 1//1 2//1 3//1\n";
+  Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+    "materials": {"m": {}}, "objects": [{"type": "mesh", "file": ")" +
+                                  obj.string() + R"(", "material": "m",
+      "transform": {"scale": [1, 3, 0.5], "rotate_deg": [10, 20, 30]}}]})");
+  std::filesystem::remove(obj);
+  ASSERT_EQ(s.triangles().size(), 1u);
+  const WorldTriangle& t = s.triangles()[0];
+  ASSERT_TRUE(t.vertex_normals);
+  const vec3 face = glm::normalize(glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]));
+  for (const vec3& n : t.n) expect_near(n, face, 1e-5f);
+}
+
+// A sphere moved with a non-uniform scale keeps its centre's image and takes the largest
+// scale as its radius's (a sphere stays a sphere).
+TEST(Scene, ScaledSphereTakesTheLargestScale) {
+  Scene s = test::scene_from_json(R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+    "materials": {"m": {}}, "objects": [{"type": "sphere", "center": [1, 0, 0], "radius": 0.5, "material": "m"}]})");
+  Transform t;
+  t.scale = vec3(1, -3, 2);
+  t.translate = vec3(0, 1, 0);
+  s.set_transform(0, t);
+  ASSERT_EQ(s.spheres().size(), 1u);
+  EXPECT_FLOAT_EQ(s.spheres()[0].radius, 1.5f);
+  expect_near(s.spheres()[0].center, vec3(1, 1, 0));
 }
 
 TEST(Scene, QuadIsTwoTrianglesFacingUCrossV) {
