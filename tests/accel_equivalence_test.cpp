@@ -1,7 +1,8 @@
 // The proof that the accelerators are exact: for a million rays per mesh (random ones and
-// the special ones of test_scenes.h), the octree's and the BVH's closest hits, run on the
-// CPU through the very GLSL traversal code, equal brute force's bit for bit (same
-// primitive, same t); any-hit queries agree with them; and so after an object moves.
+// the special ones of test_scenes.h), and for rays at slivers beside the splitting planes,
+// the octree's and the BVH's closest hits, run on the CPU through the very GLSL traversal
+// code, equal brute force's bit for bit (same primitive, same t); any-hit queries agree
+// with them; and so after an object moves.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -38,9 +39,8 @@ std::vector<gpu::RayQuery> ray_set(const GpuScene& gpu, const Accel& octree, std
   return rays;
 }
 
-void expect_equivalent(const GpuScene& gpu, std::size_t count, std::uint32_t seed) {
-  Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {});
-  std::vector<gpu::RayQuery> rays = ray_set(gpu, octree, count, seed);
+void expect_equivalent(const GpuScene& gpu, const Accel& octree, const Accel& bvh,
+                       const std::vector<gpu::RayQuery>& rays) {
   test::BruteReference brute(gpu);
   std::vector<gpu::HitRecord> expected = brute.closest_all(rays);
   std::size_t hits = 0;
@@ -63,6 +63,11 @@ void expect_equivalent(const GpuScene& gpu, std::size_t count, std::uint32_t see
   }
 }
 
+void expect_equivalent(const GpuScene& gpu, std::size_t count, std::uint32_t seed) {
+  Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {});
+  expect_equivalent(gpu, octree, bvh, ray_set(gpu, octree, count, seed));
+}
+
 TEST(AccelEquivalence, Bunny336) {
   expect_equivalent(build_gpu_scene(test::mesh_scene("bunny/bunny_336.obj")), 1000000, 1);
 }
@@ -72,6 +77,18 @@ TEST(AccelEquivalence, Dragon100k) {
 }
 TEST(AccelEquivalence, DegenerateSoup) {
   expect_equivalent(build_gpu_scene(test::degenerate_soup_scene(20000, 4)), 1000000, 4);
+}
+
+TEST(AccelEquivalence, SliversBesideTheSplittingPlanes) {
+  test::SliverCase slivers = test::sliver_case(7);
+  GpuScene gpu = build_gpu_scene(slivers.scene);
+  Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {});
+  // The planes the slivers stand beside are the tree's: the root and its children split.
+  ASSERT_EQ(octree.bounds.center(), vec3(0.0f));
+  const gpu::OctreeNode& root = octree.octree_nodes[0];
+  ASSERT_GE(root.count, OT_OCTREE_INTERIOR);
+  for (std::uint32_t c = 0; c < 8; ++c) ASSERT_GE(octree.octree_nodes[root.first + c].count, OT_OCTREE_INTERIOR) << c;
+  expect_equivalent(gpu, octree, bvh, slivers.rays);
 }
 
 TEST(AccelEquivalence, CornellSceneWithSpheres) {

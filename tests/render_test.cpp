@@ -1,9 +1,13 @@
 // The path tracer against known answers, on whatever GPU EGL gives (llvmpipe in CI):
 // furnaces whose radiance is exact, direct light from sphere and polygon lights against
-// their analytic irradiance, error falling as 1/sqrt(spp), determinism, accelerators
-// agreeing, and the ray counters and NaN guard.
+// their analytic irradiance, a light seen in a mirror, a smooth mesh against the sphere it
+// approximates, error falling as 1/sqrt(spp), determinism, accelerators agreeing, and the
+// ray counters and NaN guard.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "gpu_fixture.h"
 #include "support/test_scenes.h"
@@ -140,6 +144,93 @@ TEST(Render, LightsEmitFromTheirFrontOnly) {
       R"({"type": "quad", "origin": [-0.2, 0.8, -0.3], "edge_u": [0, 0, 0.6], "edge_v": [0.5, 0, 0], "material": "lamp"})",
       vec3(0.0f), 4, 4);
   EXPECT_EQ(region_stats(render(q, AccelKind::Octree, 16), 0, 0, 4, 4).mean, 0.0);
+}
+
+TEST(Render, AMirrorShowsALightAtFullWeight) {
+  // A light seen in a mirror floor. A mirror takes no light samples, so the path through it
+  // is the only one to find the light and counts in full (no MIS weight): albedo x Le.
+  Scene s = test::scene_from_json(R"({
+    "camera": {"position": [2.5, 2, 1.5], "look_at": [0, 0, 0], "fov_y": 0.02},
+    "render": {"width": 4, "height": 4, "max_depth": 2},
+    "materials": {"mirror": {"type": "mirror", "albedo": [0.7, 0.7, 0.7]},
+                  "lamp": {"albedo": [0, 0, 0], "emission": [4, 4, 4]}},
+    "objects": [{"type": "quad", "origin": [-50, 0, -50], "edge_u": [0, 0, 100], "edge_v": [100, 0, 0], "material": "mirror"},
+                {"type": "quad", "origin": [-1.3, 0.8, -0.9], "edge_u": [0.6, 0, 0], "edge_v": [0, 0, 0.6], "material": "lamp"}]})");
+  EXPECT_NEAR(region_stats(render(s, AccelKind::Octree, 4), 0, 0, 4, 4).mean, 0.7 * 4.0, 1e-5);
+}
+
+// A UV sphere of radius 1 about the origin (32 rings of 64 segments), written as OBJ with
+// the exact sphere's normal at each vertex, or with no normals (flat shading).
+std::string write_uv_sphere(bool normals) {
+  std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / (normals ? "smooth.obj" : "flat.obj");
+  std::ofstream f(path);
+  const int rings = 32, segments = 64;
+  for (int i = 0; i <= rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      double theta = M_PI * i / rings, phi = 2.0 * M_PI * j / segments;
+      glm::dvec3 v(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+      f << fmt::format("v {} {} {}\n", v.x, v.y, v.z);
+      if (normals) f << fmt::format("vn {} {} {}\n", v.x, v.y, v.z);
+    }
+  }
+  auto corner = [&](int i, int j) {
+    int k = i * segments + j % segments + 1;
+    return normals ? fmt::format(" {0}//{0}", k) : fmt::format(" {}", k);
+  };
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < segments; ++j) {  // the quad a b d c, less the triangle a pole collapses
+      if (i > 0) f << "f" << corner(i, j) << corner(i + 1, j + 1) << corner(i, j + 1) << "\n";
+      if (i + 1 < rings) f << "f" << corner(i, j) << corner(i + 1, j) << corner(i + 1, j + 1) << "\n";
+    }
+  }
+  return path.string();
+}
+
+// The sphere lit by a small sphere light, seen from `camera` (JSON), as the analytic sphere
+// or as a mesh file.
+Image lit_sphere(const std::string& camera, const std::string& light_center, const std::string& mesh_file) {
+  std::string sphere = mesh_file.empty()
+                           ? R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "white"})"
+                           : fmt::format(R"({{"type": "mesh", "file": "{}", "material": "white"}})", mesh_file);
+  Scene s = test::scene_from_json(fmt::format(R"({{
+    "camera": {0}, "render": {{"width": 48, "height": 48, "max_depth": 1}},
+    "materials": {{"white": {{"albedo": [0.8, 0.8, 0.8]}}, "lamp": {{"albedo": [0, 0, 0], "emission": [30, 30, 30]}}}},
+    "objects": [{1}, {{"type": "sphere", "center": {2}, "radius": 0.1, "material": "lamp"}}]}})",
+                                              camera, sphere, light_center));
+  return render(s, AccelKind::Octree, 16);
+}
+
+double mean_abs_difference(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
+  double sum = 0.0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      vec3 d = glm::abs(a.at(x, y) - b.at(x, y));
+      sum += (double(d.x) + double(d.y) + double(d.z)) / 3.0;
+    }
+  }
+  return sum / ((x1 - x0) * (y1 - y0));
+}
+
+TEST(Render, InterpolatedNormalsShadeAMeshLikeTheSphereItApproximates) {
+  // Vertex normals interpolated over each triangle shade the mesh close to the exact
+  // sphere; faceted normals do not. From inside the sphere the mesh's normals point away
+  // from the rays and must be turned to them. The same seed gives both renders the same
+  // samples, so the differences are the normals'.
+  const std::string smooth = write_uv_sphere(true), flat = write_uv_sphere(false);
+  struct View {
+    const char *name, *camera, *light;
+    int x0, x1;
+  };
+  for (View v :
+       {View{"outside", R"({"position": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 30})", "[1.6, 1.2, 1.4]", 10, 38},
+        View{"inside", R"({"position": [0, 0, 0.2], "look_at": [0, 0, -1], "fov_y": 60})", "[0.4, 0.5, 0.3]", 0, 48}}) {
+    Image exact = lit_sphere(v.camera, v.light, "");
+    double smooth_error = mean_abs_difference(lit_sphere(v.camera, v.light, smooth), exact, v.x0, v.x0, v.x1, v.x1);
+    double flat_error = mean_abs_difference(lit_sphere(v.camera, v.light, flat), exact, v.x0, v.x0, v.x1, v.x1);
+    double signal = region_stats(exact, v.x0, v.x0, v.x1, v.x1).mean;
+    EXPECT_GT(flat_error, 0.005 * signal) << v.name << ": the facets should show";
+    EXPECT_LT(smooth_error, 0.3 * flat_error) << v.name << ": smooth " << smooth_error << ", flat " << flat_error;
+  }
 }
 
 TEST(Render, ErrorFallsAsOneOverSqrtSpp) {

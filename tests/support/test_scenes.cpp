@@ -67,19 +67,120 @@ Scene degenerate_soup_scene(int count, std::uint32_t seed) {
     auto base = static_cast<std::uint32_t>(mesh->positions.size());
     mesh->positions.insert(mesh->positions.end(), {a, b, c});
     mesh->faces.emplace_back(base, base + 1, base + 2);
-    mesh->face_material.push_back(0);
   }
-  mesh->materials.push_back({"soup", vec3(0.5f), vec3(0.0f)});
+  return single_mesh_scene(mesh, "soup");
+}
+
+Scene single_mesh_scene(std::shared_ptr<Mesh> mesh, const std::string& name) {
+  mesh->materials.push_back({name, vec3(0.5f), vec3(0.0f)});
+  mesh->face_material.assign(mesh->faces.size(), 0);
   Scene scene;
   scene.materials.push_back({"m"});
   Object o;
   o.kind = Object::Kind::Mesh;
-  o.mesh = mesh;
+  o.mesh = std::move(mesh);
   o.material = 0;
-  o.name = "soup";
+  o.name = name;
   scene.objects.push_back(o);
   scene.build_world();
   return scene;
+}
+
+SliverCase sliver_case(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  auto mesh = std::make_shared<Mesh>();
+  auto add = [&](vec3 a, vec3 b, vec3 c) {
+    auto base = static_cast<std::uint32_t>(mesh->positions.size());
+    mesh->positions.insert(mesh->positions.end(), {a, b, c});
+    mesh->faces.emplace_back(base, base + 1, base + 2);
+  };
+  // Two anchors make the bounds [-1, 1]^3, so the planes below are the tree's.
+  add(vec3(-1.0f), vec3(-0.99f, -1.0f, -1.0f), vec3(-1.0f, -0.99f, -1.0f));
+  add(vec3(1.0f), vec3(0.99f, 1.0f, 1.0f), vec3(1.0f, 0.99f, 1.0f));
+  const float m = accel_margin({vec3(-1.0f), vec3(1.0f)});
+  const Aabb root{vec3(-1.0f - 2.0f * m), vec3(1.0f + 2.0f * m)};
+  const float mid = root.center().x;
+  const float planes[] = {mid, 0.5f * (root.min.x + mid), 0.5f * (mid + root.max.x)};
+  const float gaps[] = {0.0f, 1e-9f, 1e-8f, 3e-8f, 1e-7f, 3e-7f, 1e-6f, 4e-6f};
+  const float h = 0.05f;
+  struct Edge {
+    vec3 a, b, inward;
+    int axis;
+    float side;
+  };
+  struct Ball {
+    vec3 center;
+    float radius;
+    int axis;
+    float side;
+  };
+  std::vector<Edge> edges;
+  std::vector<Ball> balls;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (float p : planes) {
+      for (float side : {-1.0f, 1.0f}) {
+        for (float gap : gaps) {
+          float e = p + side * gap;
+          if (gap > 0.0f && e == p) e = std::nextafter(p, side * kInf);
+          for (int copy = 0; copy < 2; ++copy) {
+            vec3 v0(0.0f);
+            v0[axis] = e;
+            v0[a1] = -0.9f + 1.75f * u(rng);
+            v0[a2] = -0.9f + 1.75f * u(rng);
+            vec3 v1 = v0, v2 = v0;
+            v1[a1] += h;
+            v2[axis] += side * h;
+            v2[a1] += 0.5f * h;
+            v2[a2] += h;
+            add(v0, v1, v2);
+            edges.push_back({v0, v1, v2 - 0.5f * (v0 + v1), axis, side});
+          }
+          Ball ball{vec3(-0.9f) + 1.8f * vec3(u(rng), u(rng), u(rng)), 0.02f, axis, side};
+          ball.center[axis] = e + side * ball.radius;
+          balls.push_back(ball);
+        }
+      }
+    }
+  }
+  SliverCase out{single_mesh_scene(mesh, "slivers"), {}};
+  for (const Ball& ball : balls) {  // and spheres whose pole nearest the plane is as near
+    Object o;
+    o.center = ball.center;
+    o.radius = ball.radius;
+    o.material = 0;
+    out.scene.objects.push_back(o);
+  }
+  out.scene.build_world();
+  // Per edge: rays aimed at it (on it, or a little inside), half from the sliver's side
+  // across the plane, half from the far side into the sliver's cell.
+  const float inside[] = {0.0f, 0.0f, 1e-7f, 1e-6f, 1e-5f, 1e-3f};
+  for (const Edge& edge : edges) {
+    for (int i = 0; i < 256; ++i) {
+      vec3 target = edge.a + u(rng) * (edge.b - edge.a) + inside[i % 6] * edge.inward;
+      vec3 d(2.0f * u(rng) - 1.0f, 2.0f * u(rng) - 1.0f, 2.0f * u(rng) - 1.0f);
+      float toward = i % 2 ? edge.side : -edge.side;  // from the sliver's side, or into it
+      d[edge.axis] = toward * (0.02f + std::abs(d[edge.axis]));
+      d = glm::normalize(d);
+      float back = i % 16 == 0 ? 3.0f : 0.05f + 1.5f * u(rng);
+      out.rays.push_back({target - back * d, 0.0f, d, kInf});
+    }
+  }
+  // Per sphere: rays at its pole, from the far side into its cell, and grazing it (the
+  // sphere test's t is least exact there).
+  for (const Ball& ball : balls) {
+    vec3 pole = ball.center;
+    pole[ball.axis] -= ball.side * ball.radius;
+    for (int i = 0; i < 256; ++i) {
+      vec3 d(2.0f * u(rng) - 1.0f, 2.0f * u(rng) - 1.0f, 2.0f * u(rng) - 1.0f);
+      d[ball.axis] = i % 2 ? ball.side * (0.02f + std::abs(d[ball.axis])) : 1e-3f * (2.0f * u(rng) - 1.0f);
+      d = glm::normalize(d);
+      vec3 target = pole + 1e-4f * ball.radius * (vec3(u(rng), u(rng), u(rng)) - 0.5f);
+      out.rays.push_back({target - (0.05f + 1.5f * u(rng)) * d, 0.0f, d, kInf});
+    }
+  }
+  return out;
 }
 
 std::vector<gpu::RayQuery> random_rays(const Aabb& bounds, std::size_t count, std::uint32_t seed) {

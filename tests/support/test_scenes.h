@@ -3,6 +3,7 @@
 // that stress a traversal (axis-parallel, +0/-0 and tiny components, origins on splitting
 // planes and inside nodes, rays grazing cell edges and mesh vertices, clipped t ranges).
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,21 @@ std::string asset(const std::string& relative);
 Scene mesh_scene(const std::string& asset_relative);
 // A triangle soup with degenerate (zero-area, collinear, NaN, infinite) triangles mixed in.
 Scene degenerate_soup_scene(int triangles, std::uint32_t seed);
+// A scene of one mesh (its faces given the mesh's one material), untransformed.
+Scene single_mesh_scene(std::shared_ptr<Mesh> mesh, const std::string& name);
+
+// Slivers beside the octree's splitting planes: triangles whose edge nearest a plane (the
+// root's, or a depth-1 node's) lies on it or 1e-9 to 4e-6 from it without reaching across,
+// and small spheres whose pole lies as near; rays aimed at those edges that cross the
+// plane (from the sliver's side, or into its cell), at the poles, and grazing them. Leaf,
+// content-box and BVH-box faces fall where the hits are. The traversals' rounding guards
+// exist for such rays: the cell margin and the t slack each cover these alone, and with
+// every guard removed about 1 % of them lose their hit.
+struct SliverCase {
+  Scene scene;
+  std::vector<gpu::RayQuery> rays;
+};
+SliverCase sliver_case(std::uint32_t seed);
 
 std::vector<gpu::RayQuery> random_rays(const Aabb& bounds, std::size_t count, std::uint32_t seed);
 std::vector<gpu::RayQuery> special_rays(const GpuScene& scene, const Accel& octree, std::size_t count,
