@@ -91,6 +91,20 @@ TEST(AccelEquivalence, SliversBesideTheSplittingPlanes) {
   expect_equivalent(gpu, octree, bvh, slivers.rays);
 }
 
+// The octree's root list (accel.h) holds the box's walls: the empty box (its tree holds
+// only the light), the deer's box, and the deer's with the list cut to three.
+TEST(AccelEquivalence, RootListScenes) {
+  for (const char* name : {"cornell-empty.json", "cornell-deer.json"}) {
+    GpuScene gpu = build_gpu_scene(load_scene(std::string(OCTRACE_SCENE_DIR) + "/" + name));
+    Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {});
+    ASSERT_EQ(octree.root_list.size(), 10u) << name;
+    expect_equivalent(gpu, octree, bvh, ray_set(gpu, octree, 200000, 8));
+    Accel three = build_octree(gpu, {16, 12, 0, 3});
+    ASSERT_EQ(three.root_list.size(), 3u) << name;
+    expect_equivalent(gpu, three, bvh, ray_set(gpu, three, 100000, 9));
+  }
+}
+
 TEST(AccelEquivalence, CornellSceneWithSpheres) {
   Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
   GpuScene gpu = build_gpu_scene(s);

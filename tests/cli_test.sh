@@ -63,7 +63,7 @@ for key in seconds setup_seconds spp width height rays rays_hit rays_per_second 
   grep -q "\"$key\"" "$T/stats.json" || fail "stats.json lacks $key"
 done
 "$O" stats "$S" --json > "$T/octree.json" || fail "stats --json"
-for key in triangles spheres nodes leaves empty_leaves height references max_leaf bytes build_seconds skipped_degenerate; do
+for key in triangles spheres nodes leaves empty_leaves height references root_list max_leaf bytes build_seconds skipped_degenerate; do
   grep -q "\"$key\"" "$T/octree.json" || fail "stats --json lacks $key"
 done
 "$O" stats "$S" --accel bvh > /dev/null || fail "stats --accel bvh"

@@ -80,6 +80,11 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(FrameParams, light_power),
     OT_MEMBER(FrameParams, selected_object),
     OT_MEMBER(FrameParams, flags),
+    OT_MEMBER(FrameParams, accel_root_count),
+    OT_MEMBER(FrameParams, pad0),
+    OT_MEMBER(FrameParams, pad1),
+    OT_MEMBER(FrameParams, pad2),
+    {"FrameParams.accel_root_list[0]", {offsetof(gpu::FrameParams, accel_root_list), sizeof(gpu::FrameParams)}},
 };
 
 // One unsized array per struct type (named a_<struct>), all read so that every member is active.
@@ -104,7 +109,8 @@ std::string probe_read(const std::string& object, const std::string& member) {
   static const std::set<std::string> vec3s = {
       "v0",  "e1",           "e2",          "center",    "albedo", "emission",   "bmin",      "bmax",     "origin",
       "dir", "cam_position", "cam_forward", "cam_right", "cam_up", "background", "accel_min", "accel_max"};
-  return "floatBitsToUint(float(" + object + "." + member + (vec3s.count(member) ? ".x" : "") + "))";
+  bool vector = vec3s.count(member) || member.find('[') != std::string::npos;  // arrays are of uvec4
+  return "floatBitsToUint(float(" + object + "." + member + (vector ? ".x" : "") + "))";
 }
 
 // Compiles and links a probe compute shader; 0 (and a test failure) if the driver refuses it.

@@ -1,9 +1,12 @@
 // octree.cpp: the tree's invariants. Every primitive that touches a leaf's cell is in
-// that leaf, every primitive in a leaf touches its (widened) cell, interior nodes hold no
-// primitives, content boxes hold what lies inside their cells (a leaf's primitives, an
-// interior node's children's boxes), degenerate triangles never enter, and the
+// that leaf unless it is in the root list, every primitive in a leaf touches its (widened)
+// cell, interior nodes hold no primitives, content boxes hold what lies inside their cells
+// (a leaf's primitives, an interior node's children's boxes), degenerate triangles never
+// enter, the root list holds the largest primitives spanning half the scene, and the
 // statistics count what is there.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "accel/accel.h"
 #include "accel/overlap.h"
@@ -76,6 +79,8 @@ bool touches(const GpuScene& s, std::uint32_t prim, const Aabb& box) {
 void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
   Accel a = build_octree(gpu, params);
   std::vector<Cell> leaves = leaves_of(a);
+  std::vector<bool> in_root_list(gpu.prim_count(), false);
+  for (std::uint32_t prim : a.root_list) in_root_list[prim] = true;
   std::uint64_t refs = 0, interior = 0;
   for (const gpu::OctreeNode& n : a.octree_nodes) {
     if (n.count < OT_OCTREE_INTERIOR) continue;
@@ -102,6 +107,7 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
       }
       ASSERT_LT(prim, gpu.prim_count());
       EXPECT_TRUE(gpu.valid_prim(prim));
+      EXPECT_FALSE(in_root_list[prim]) << "prim " << prim << " is in the root list and a leaf";
       EXPECT_TRUE(touches(gpu, prim, wide)) << "prim " << prim << " does not touch its leaf";
       // (Decoded here from the cell's lower corner, a box face on the cell's upper face can
       // come out an ulp short; the traversal takes that face's parameter from the cell's.)
@@ -110,14 +116,15 @@ void check_invariants(const GpuScene& gpu, const OctreeParams& params) {
       in_leaf[prim] = true;
     }
     for (std::uint32_t prim = 0; prim < gpu.prim_count(); ++prim) {
-      if (gpu.valid_prim(prim) && touches(gpu, prim, c.box)) {
+      if (gpu.valid_prim(prim) && !in_root_list[prim] && touches(gpu, prim, c.box)) {
         EXPECT_TRUE(in_leaf[prim]) << "prim " << prim << " missing from a leaf";
       }
     }
   }
   EXPECT_EQ(a.stats.references, refs);
   EXPECT_EQ(a.stats.height, height);
-  EXPECT_EQ(a.stats.bytes, a.octree_nodes.size() * 16 + a.prim_indices.size() * 4);
+  EXPECT_EQ(a.stats.root_list, a.root_list.size());
+  EXPECT_EQ(a.stats.bytes, a.octree_nodes.size() * 16 + (a.prim_indices.size() + a.root_list.size()) * 4);
   EXPECT_EQ(a.stats.skipped_degenerate, gpu.degenerate);
 }
 
@@ -127,6 +134,51 @@ TEST(Octree, InvariantsOnTheBunnyScene) {
   check_invariants(gpu, {});
   check_invariants(gpu, {2, 6, 1});
   check_invariants(gpu, {16, 3, 2});
+  check_invariants(gpu, {16, 12, 0, 0});  // no root list: the thesis's tree
+  check_invariants(gpu, {16, 12, 0, 3});
+}
+
+// The bounds of the scene's primitives not in `excluded`.
+Aabb bounds_without(const GpuScene& gpu, const std::vector<std::uint32_t>& excluded) {
+  Aabb b;
+  for (std::uint32_t prim = 0; prim < gpu.prim_count(); ++prim) {
+    if (gpu.valid_prim(prim) && !std::binary_search(excluded.begin(), excluded.end(), prim))
+      b.grow(gpu.prim_bounds(prim));
+  }
+  return b;
+}
+
+TEST(Octree, RootListHoldsThePrimitivesSpanningHalfTheScene) {
+  // The deer's Cornell box: the five walls (triangles 0-9) span the box on two axes, the
+  // light (10-11) and the deer do not. The tree is built over the light and the deer alone.
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-deer.json");
+  GpuScene gpu = build_gpu_scene(s);
+  Accel a = build_octree(gpu, {});
+  EXPECT_EQ(a.root_list, (std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_EQ(a.stats.root_list, 10u);
+  Aabb rest = bounds_without(gpu, a.root_list);
+  EXPECT_TRUE(a.bounds.contains(rest));
+  EXPECT_LT(max_component(a.bounds.extent() - rest.extent()), 1e-3f * max_component(rest.extent()));
+  EXPECT_LT(a.bounds.extent().x, 0.9f * 556.0f) << "the root must not reach the side walls";
+  // Capped at 3: the largest boxes (floor and ceiling, 556 x 559.2; ties by id).
+  EXPECT_EQ(build_octree(gpu, {16, 12, 0, 3}).root_list, (std::vector<std::uint32_t>{0, 1, 2}));
+  // 0: every primitive in the tree, whose root is the scene's box.
+  Accel thesis = build_octree(gpu, {16, 12, 0, 0});
+  EXPECT_TRUE(thesis.root_list.empty());
+  EXPECT_TRUE(thesis.bounds.contains(bounds_without(gpu, {})));
+  EXPECT_GT(thesis.stats.references, 0u);
+}
+
+TEST(Octree, RootListOnlyScenes) {
+  // One quad: both triangles span the scene; the tree is empty and the root list all there is.
+  GpuScene gpu = build_gpu_scene(test::scene_from_json(
+      R"({"camera": {"position": [0.5, 0.5, 3], "look_at": [0.5, 0.5, 0]}, "materials": {"m": {}},
+          "objects": [{"type": "quad", "origin": [0, 0, 0], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0], "material": "m"}]})"));
+  Accel a = build_octree(gpu, {});
+  EXPECT_EQ(a.root_list, (std::vector<std::uint32_t>{0, 1}));
+  ASSERT_EQ(a.octree_nodes.size(), 1u);
+  EXPECT_EQ(a.octree_nodes[0].count, 0u);
+  EXPECT_EQ(a.stats.references, 0u);
 }
 
 TEST(Octree, InvariantsWithSpheresAndDegenerateTriangles) {
@@ -156,7 +208,7 @@ TEST(Octree, StopsAtTheLimits) {
   EXPECT_EQ(build_octree(gpu, {8, 0, 0}).stats.nodes, 1u);  // depth 0: the root alone
   Accel a = build_octree(gpu, {1 << 20, 16, 0});            // leaves may hold everything
   EXPECT_EQ(a.stats.nodes, 1u);
-  EXPECT_EQ(a.stats.references, gpu.prim_count());
+  EXPECT_EQ(a.stats.references + a.stats.root_list, gpu.prim_count());
   EXPECT_LE(build_octree(gpu, {8, 5, 0}).stats.height, 5u);
 }
 
@@ -173,9 +225,10 @@ TEST(Octree, CoplanarOverlappingTrianglesStopSplitting) {
   GpuScene gpu = build_gpu_scene(test::scene_from_json(
       R"({"camera": {"position": [0.5, 0.5, 3], "look_at": [0.5, 0.5, 0]}, "materials": {"m": {}}, "objects": [)" +
       objects + "]}"));
-  Accel a = build_octree(gpu, {});
+  Accel a = build_octree(gpu, {16, 12, 0, 0});  // the quads would be in the root list
   EXPECT_LT(a.stats.nodes, 200'000u);
   EXPECT_EQ(a.stats.height, 12u);  // along the diagonal
+  check_invariants(gpu, {16, 12, 0, 0});
   check_invariants(gpu, {});
 }
 

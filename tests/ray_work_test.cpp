@@ -131,13 +131,22 @@ TEST(RayWork, KernelsCountWhatTheyTest) {
 }
 
 TEST(RayWork, ARayMissingTheOctreeCostsNothing) {
+  // Nothing in the tree, that is: the root list (the two quads span the scene) is tested
+  // by every ray.
   GpuScene gpu = build_gpu_scene(small_scene());
-  Accel octree = build_accel(AccelKind::Octree, gpu);
-  CpuTracer tracer(gpu, octree);
-  RayWork w;
   gpu::RayQuery away{vec3(0.0f, 0.0f, 10.0f), 0.0f, vec3(0.0f, 0.0f, 1.0f), kInf};
-  EXPECT_EQ(tracer.closest(away, &w).prim, OT_NO_PRIM);
+  AccelParams params;
+  params.octree.root_list = 0;
+  Accel thesis = build_accel(AccelKind::Octree, gpu, params);
+  RayWork w;
+  EXPECT_EQ(CpuTracer(gpu, thesis).closest(away, &w).prim, OT_NO_PRIM);
   EXPECT_TRUE(w.phases.empty());
+  Accel octree = build_accel(AccelKind::Octree, gpu);
+  ASSERT_EQ(octree.root_list.size(), 4u);
+  RayWork listed;
+  EXPECT_EQ(CpuTracer(gpu, octree).closest(away, &listed).prim, OT_NO_PRIM);
+  EXPECT_EQ(listed.steps(), 0u);
+  EXPECT_EQ(listed.tests(), 4u);
 }
 
 }  // namespace

@@ -83,7 +83,7 @@ TEST(Raycast, LoopsCutShortByTheDriverAreReported) {
   s.objects.push_back(o);
   s.build_world();
   GpuScene gpu = build_gpu_scene(s);
-  Accel octree = build_octree(gpu, {});
+  Accel octree = build_octree(gpu, {16, 12, 0, 0});  // all in the tree, none in the root list
   ASSERT_EQ(octree.stats.max_leaf, 70000u);
   std::vector<gpu::RayQuery> rays(64, gpu::RayQuery{vec3(0.2f, 0.2f, 1.0f), 0.0f, vec3(0, 0, -1), kInf});
   RayCaster caster(test::gl().info(), gpu, octree);

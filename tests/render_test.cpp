@@ -280,9 +280,11 @@ std::vector<vec4> two_passes(Scene& s, AccelKind kind, bool texel_fetch, bool sp
 }
 
 // The kernels read the traversal's data through buffer textures or storage buffers, and a
-// scene without spheres gets kernels without sphere code (SceneBuffers, OT_NO_SPHERES).
-// Each variant reads the same bytes and does the same arithmetic, so every accelerator's
-// picture is the same bit for bit. A scene with spheres keeps the sphere code.
+// scene without spheres gets kernels without sphere code (SceneBuffers, OT_NO_SPHERES);
+// specialised kernels hold the octree's root list (the box's five walls here) as constants
+// (OT_ROOT_LIST), the others read it from the parameter block. Each variant reads the same
+// bytes and does the same arithmetic, so every accelerator's picture is the same bit for
+// bit. A scene with spheres keeps the sphere code.
 TEST(Render, KernelVariantsRenderTheSameImage) {
   Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
   s.render.width = s.render.height = 24;

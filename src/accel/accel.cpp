@@ -32,6 +32,13 @@ float accel_margin(const Aabb& b) {
   return std::max(1e-5f * scale, 1e-30f);
 }
 
+void set_accel_params(gpu::FrameParams& params, const Accel& accel) {
+  params.accel_min = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.min;
+  params.accel_max = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.max;
+  params.accel_root_count = static_cast<std::uint32_t>(accel.root_list.size());
+  for (std::size_t k = 0; k < accel.root_list.size(); ++k) params.accel_root_list[k / 4][k % 4] = accel.root_list[k];
+}
+
 Accel build_accel(AccelKind kind, const GpuScene& scene, const AccelParams& params) {
   if (kind == AccelKind::Octree) return build_octree(scene, params.octree);
   if (kind == AccelKind::Bvh) return build_bvh(scene, params.bvh);

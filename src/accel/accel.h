@@ -25,6 +25,7 @@ struct AccelStats {
   std::uint64_t empty_leaves = 0;
   std::uint32_t height = 0;      // depth of the deepest leaf; the root has depth 0
   std::uint64_t references = 0;  // primitive indices over all leaves
+  std::uint64_t root_list = 0;   // octree: primitives tested before the walk (OctreeParams)
   std::uint64_t max_leaf = 0;
   std::uint64_t bytes = 0;  // nodes + indices
   double build_seconds = 0.0;
@@ -35,10 +36,18 @@ struct AccelStats {
 // and depth 12 trace within 8-22 % of the fastest setting of the grid (leaf 8-10 is faster
 // on the deer) and build 1.5-2.2x faster than leaf 8-10, which keeps moving the dragon
 // under the viewer's 100 ms.
+//
+// The root list: a primitive whose box spans at least half the scene's box on two axes
+// (a Cornell box's wall) would be referenced by every leaf along it, and tested by every
+// ray that passes near it. Up to root_list such primitives (the largest) are instead kept
+// in one list that every ray tests before it walks the tree, and the tree is built over
+// the rest, in their bounding box. root_list = 0 builds the thesis's octree, every
+// primitive in the tree.
 struct OctreeParams {
-  int leaf_size = 16;  // split a node holding more primitives than this...
-  int max_depth = 12;  // ...while it is shallower than this
-  int threads = 0;     // 0: all cores
+  int leaf_size = 16;                // split a node holding more primitives than this...
+  int max_depth = 12;                // ...while it is shallower than this
+  int threads = 0;                   // 0: all cores
+  int root_list = OT_ROOT_LIST_MAX;  // the most primitives kept out of the tree (at most that)
 };
 
 struct BvhParams {
@@ -54,7 +63,8 @@ struct AccelParams {
 
 struct Accel {
   AccelKind kind = AccelKind::None;
-  Aabb bounds;  // the octree's root box
+  Aabb bounds;                           // the octree's root box
+  std::vector<std::uint32_t> root_list;  // octree: primitive ids, ascending (OctreeParams)
   std::vector<gpu::OctreeNode> octree_nodes;
   std::vector<gpu::BvhNode> bvh_nodes;
   std::vector<std::uint32_t> prim_indices;
@@ -74,5 +84,8 @@ Accel build_octree(const GpuScene& scene, const OctreeParams& params);
 Aabb octree_content_box(const Aabb& cell, const gpu::OctreeNode& node);
 Accel build_bvh(const GpuScene& scene, const BvhParams& params);
 Accel build_accel(AccelKind kind, const GpuScene& scene, const AccelParams& params = {});
+// Writes what the traversals read of the accelerator besides its buffers into the kernel
+// parameters: the octree's root box and the length of its root list.
+void set_accel_params(gpu::FrameParams& params, const Accel& accel);
 
 }  // namespace ot

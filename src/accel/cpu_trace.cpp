@@ -13,8 +13,7 @@ Kernel bind(const GpuScene& scene, const Accel& accel) {
   k.spheres = scene.spheres;
   k.params.num_triangles = static_cast<std::uint32_t>(scene.triangles.size());
   k.params.num_spheres = static_cast<std::uint32_t>(scene.spheres.size());
-  k.params.accel_min = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.min;
-  k.params.accel_max = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.max;
+  set_accel_params(k.params, accel);
   if constexpr (requires { k.octree_nodes; }) k.octree_nodes = accel.octree_nodes;
   if constexpr (requires { k.bvh_nodes; }) k.bvh_nodes = accel.bvh_nodes;
   if constexpr (requires { k.prim_indices; }) k.prim_indices = accel.prim_indices;

@@ -1,12 +1,14 @@
-// Octree build (thesis ch. 3): the root is the scene's bounding box; a node holding more
-// than leaf_size primitives (and shallower than max_depth) splits into 8 equal children,
-// and only the parent's primitives are tested against them, exactly (overlap.h) against
-// child boxes widened by a small margin, so that rounding in the traversal can never
-// lose a primitive. Interior nodes keep no primitive lists. Every node gets a content box
-// (layout.h): a leaf's bounds its primitives clipped to its cell, an interior node's the
-// union of its children's, so that the traversal can pass over the empty part of a cell.
-// The top two levels are built first; their 64 subtrees are built on all cores and
-// appended in order.
+// Octree build (thesis ch. 3): the few primitives that span much of the scene go to the
+// root list (accel.h), which every ray tests first; the root is the bounding box of the
+// rest. A node holding more than leaf_size primitives (and shallower than max_depth)
+// splits into 8 equal children, and only the parent's primitives are tested against them,
+// exactly (overlap.h) against child boxes widened by a small margin, so that rounding in
+// the traversal can never lose a primitive. Interior nodes keep no primitive lists. Every
+// node gets a content box (layout.h): a leaf's bounds its primitives clipped to its cell,
+// an interior node's the union of its children's, so that the traversal can pass over the
+// empty part of a cell. The top two levels are built first; their 64 subtrees are built
+// on all cores and appended in order.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <memory>
@@ -72,6 +74,8 @@ public:
     accel.kind = AccelKind::Octree;
     std::vector<std::uint32_t> prims = collect_prims(accel);
     Subtree top;
+    accel.root_list = take_root_list(prims);
+    accel.bounds = root_box(prims);
     std::vector<Task> tasks;
     auto scratch = std::make_unique<Scratch>();
     build_node(top, 0, accel.bounds, prims, 0, 0, &tasks, *scratch);
@@ -106,22 +110,47 @@ private:
     return content;
   }
 
-  // The valid primitives, their boxes, the root box and the margin.
+  // The valid primitives and their boxes.
   std::vector<std::uint32_t> collect_prims(Accel& accel) {
     std::vector<std::uint32_t> prims;
     boxes_.resize(scene_.prim_count());
-    Aabb bounds;
     for (std::uint32_t i = 0; i < scene_.prim_count(); ++i) {
       if (!scene_.valid_prim(i)) continue;
       boxes_[i] = scene_.prim_bounds(i);
-      bounds.grow(boxes_[i]);
       prims.push_back(i);
     }
     accel.stats.skipped_degenerate = scene_.prim_count() - static_cast<std::uint32_t>(prims.size());
+    return prims;
+  }
+
+  // Moves the root list out of prims and returns it, ascending (triangles first, as in a
+  // leaf): the primitives whose box spans at least half the scene's box on two axes, the
+  // root_list largest of them (by box area; ties by id).
+  std::vector<std::uint32_t> take_root_list(std::vector<std::uint32_t>& prims) const {
+    Aabb scene_box;
+    for (std::uint32_t prim : prims) scene_box.grow(boxes_[prim]);
+    const vec3 half = 0.5f * scene_box.extent();
+    std::vector<std::uint32_t> list;
+    for (std::uint32_t prim : prims) {
+      const vec3 e = boxes_[prim].extent();
+      if (int(e.x >= half.x) + int(e.y >= half.y) + int(e.z >= half.z) >= 2) list.push_back(prim);
+    }
+    std::stable_sort(list.begin(), list.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return boxes_[a].surface_area() > boxes_[b].surface_area();
+    });
+    list.resize(std::min(list.size(), static_cast<std::size_t>(params_.root_list)));
+    std::sort(list.begin(), list.end());
+    std::erase_if(prims, [&](std::uint32_t prim) { return std::binary_search(list.begin(), list.end(), prim); });
+    return list;
+  }
+
+  // The root box: the primitives' bounds widened by two margins (and sets the margin).
+  Aabb root_box(const std::vector<std::uint32_t>& prims) {
+    Aabb bounds;
+    for (std::uint32_t prim : prims) bounds.grow(boxes_[prim]);
     if (prims.empty()) bounds = {vec3(0.0f), vec3(0.0f)};
     margin_ = accel_margin(bounds);
-    accel.bounds = {bounds.min - vec3(2.0f * margin_), bounds.max + vec3(2.0f * margin_)};
-    return prims;
+    return {bounds.min - vec3(2.0f * margin_), bounds.max + vec3(2.0f * margin_)};
   }
 
   // Distributes a node's primitives over its children. A primitive whose box reaches only
@@ -300,7 +329,9 @@ void fill_octree_stats(Accel& accel) {
     s.max_leaf = std::max<std::uint64_t>(s.max_leaf, n.count);
     s.height = std::max(s.height, depth[i]);
   }
-  s.bytes = nodes.size() * sizeof(gpu::OctreeNode) + accel.prim_indices.size() * sizeof(std::uint32_t);
+  s.root_list = accel.root_list.size();
+  s.bytes = nodes.size() * sizeof(gpu::OctreeNode) +
+            (accel.prim_indices.size() + accel.root_list.size()) * sizeof(std::uint32_t);
 }
 
 }  // namespace
@@ -318,6 +349,7 @@ Accel build_octree(const GpuScene& scene, const OctreeParams& params) {
   OctreeParams p = params;
   p.max_depth = std::clamp(p.max_depth, 0, kOctreeMaxDepth);
   p.leaf_size = std::max(p.leaf_size, 1);
+  p.root_list = std::clamp(p.root_list, 0, OT_ROOT_LIST_MAX);
   Accel accel = OctreeBuilder(scene, p).build();
   accel.stats.kind = AccelKind::Octree;
   fill_octree_stats(accel);

@@ -43,12 +43,13 @@ std::function<int()> add_shaders_command(CLI::App& c) {
         {"octree", {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}}},
         {"bvh", {{"OT_ACCEL_BVH", "1"}}},
     };
-    // Each with storage-buffer reads, with texel fetches, and with texel fetches for a scene
-    // without spheres (the variants SceneBuffers picks from).
+    // Each with storage-buffer reads, with texel fetches, and specialised: texel fetches for a
+    // scene without spheres, the octree's root list as constants (the variants SceneBuffers
+    // picks from).
     const std::pair<const char*, gpu::Defines> reads[] = {
         {"storage", {}},
         {"texel", {{"OT_TEXEL_FETCH", "1"}}},
-        {"texel_nospheres", {{"OT_TEXEL_FETCH", "1"}, {"OT_NO_SPHERES", "1"}}},
+        {"texel_nospheres", {{"OT_TEXEL_FETCH", "1"}, {"OT_NO_SPHERES", "1"}, {"OT_ROOT_LIST", "0u, 2u, 5u"}}},
     };
     for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
       for (const auto& [accel, accel_defines] : accels) {

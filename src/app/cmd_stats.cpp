@@ -45,6 +45,7 @@ std::function<int()> add_stats_command(CLI::App& c) {
     j["empty_leaves"] = s.empty_leaves;
     j["height"] = s.height;
     j["references"] = s.references;
+    j["root_list"] = s.root_list;
     j["max_leaf"] = s.max_leaf;
     j["bytes"] = s.bytes;
     j["geometry_bytes"] = gpu.bytes();

@@ -11,6 +11,11 @@ void add_accel_flags(CLI::App& c, AccelFlags& f) {
       ->check(CLI::Range(0, kOctreeMaxDepth))
       ->capture_default_str()
       ->group("Accelerator tuning");
+  c.add_option("--octree-root-list", f.octree.root_list,
+               "Octree: most primitives spanning half the scene kept out of the tree and tested first (0: none)")
+      ->check(CLI::Range(0, OT_ROOT_LIST_MAX))
+      ->capture_default_str()
+      ->group("Accelerator tuning");
   c.add_option("--bvh-leaf", f.bvh.leaf_size, "BVH: most primitives in a leaf")
       ->check(CLI::Range(1, 64))
       ->capture_default_str()

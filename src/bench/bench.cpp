@@ -388,7 +388,8 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
   st.diffuse_rays = o.diffuse_rays;
   st.repeats = o.repeats;
   st.brute_tests = o.brute_tests;
-  st.octree_params = fmt::format("leaf {}, depth {}", o.params.octree.leaf_size, o.params.octree.max_depth);
+  st.octree_params = fmt::format("leaf {}, depth {}, root list {}", o.params.octree.leaf_size,
+                                 o.params.octree.max_depth, o.params.octree.root_list);
   st.bvh_params = fmt::format("leaf {}, bins {}", o.params.bvh.leaf_size, o.params.bvh.bins);
   st.command = o.command;
 #if OCTRACE_HAVE_EMBREE

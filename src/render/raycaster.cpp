@@ -14,8 +14,7 @@ RayCaster::RayCaster(const gpu::GlInfo& gl, const GpuScene& scene, const Accel& 
   gpu::FrameParams p{};
   p.num_triangles = static_cast<std::uint32_t>(scene.triangles.size());
   p.num_spheres = static_cast<std::uint32_t>(scene.spheres.size());
-  p.accel_min = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.min;
-  p.accel_max = accel.bounds.empty() ? vec3(0.0f) : accel.bounds.max;
+  set_accel_params(p, accel);
   buffers_.upload_params(p);
 }
 

@@ -196,6 +196,7 @@ void write_stats_json(const std::filesystem::path& file, const RenderReport& r) 
   j["interrupted"] = r.interrupted;
   j["accel_nodes"] = r.accel.nodes;
   j["accel_height"] = r.accel.height;
+  j["accel_root_list"] = r.accel.root_list;
   j["skipped_degenerate"] = r.accel.skipped_degenerate;
   write_atomically(file, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);

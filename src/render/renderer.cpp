@@ -86,8 +86,7 @@ void Renderer::object_moved(std::size_t object) {
 
 void Renderer::update_params() {
   params_ = make_frame_params(scene_, gpu_scene_, width_, height_, max_depth_, seed_);
-  params_.accel_min = accel_.bounds.empty() ? vec3(0.0f) : accel_.bounds.min;
-  params_.accel_max = accel_.bounds.empty() ? vec3(0.0f) : accel_.bounds.max;
+  set_accel_params(params_, accel_);
   params_.flags = object_ids_ ? OT_FLAG_OBJECT_IDS : 0u;
   buffers_.upload_params(params_);
 }

@@ -29,7 +29,8 @@ struct RendererOptions {
   AccelParams accel_params;
   int tile = 256;           // tile edge in pixels
   bool texel_fetch = true;  // false: the kernels read storage buffers only (see SceneBuffers)
-  bool specialize = true;   // false: the kernels keep their sphere code in a scene without spheres
+  bool specialize = true;   // false: the kernels keep their sphere code in a scene without spheres,
+                            // and read the octree's root list from the parameter block
 };
 
 class Renderer {

@@ -48,6 +48,7 @@ private:
   gpu::TexelView triangle_texels_, index_texels_, node_texels_;
   AccelKind accel_ = AccelKind::None;
   std::uint32_t stack_ = 2;
+  std::vector<std::uint32_t> root_list_;
   std::uint32_t prims_ = 0;
   std::map<std::string, gpu::Program> programs_;
 };

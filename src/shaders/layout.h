@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 namespace ot::gpu {
 using glm::uvec2;
+using glm::uvec4;
 using glm::vec3;
 using glm::vec4;
 using uint = std::uint32_t;
@@ -44,6 +45,8 @@ using uint = std::uint32_t;
 #define OT_NO_PRIM 0xFFFFFFFFu
 #define OT_NO_OBJECT 0xFFFFFFFFu
 #define OT_OCTREE_INTERIOR 0xFFFFFF00u
+// The most primitives in the octree's root list (accel.h; FrameParams.accel_root_list).
+#define OT_ROOT_LIST_MAX 16
 #define OT_BVH_INTERIOR 0xFFFFFFFFu
 // The most words the traversals' stacks have (shift_stack.glsl); a kernel uses its tree's
 // height + 1 of them, so these bound the trees' heights (static_asserts in the builds).
@@ -153,6 +156,11 @@ struct FrameParams {
   float light_power;
   uint selected_object;
   uint flags;
+  uint accel_root_count;  // the octree's root list (accel.h): accel_root_list[0 .. count)
+  uint pad0;
+  uint pad1;
+  uint pad2;
+  uvec4 accel_root_list[OT_ROOT_LIST_MAX / 4];  // primitive ids, four to an element
 };
 
 // A ray of the ray-casting kernel, and its answer.

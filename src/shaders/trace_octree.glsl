@@ -90,6 +90,31 @@ bool octree_box_met(OctreeNode node, vec3 ct0, vec3 ct1, vec3 dq, uint flip, flo
   return enter <= leave * OT_T_SLACK && leave >= tmin && enter <= tmax * OT_T_SLACK;
 }
 
+// The root list (accel.h: the few primitives spanning much of the scene), tested before
+// the walk; its closest hit bounds the walk. Its ids are constants of the kernel
+// (OT_ROOT_LIST, set by the host) or come from the parameter block, so every lane tests
+// the same primitive at the same time, as in brute force, and no lane first reads an
+// index of its own (as a leaf's test does, which costs llvmpipe about half as much again).
+#if defined(OT_ROOT_LIST)
+const uint octree_root_ids[] = uint[](OT_ROOT_LIST);
+#endif
+bool octree_root_list_hits(vec3 o, vec3 d, float tmin, bool any_hit, OT_INOUT(Hit) best) {
+  bool done = false;
+#if defined(OT_ROOT_LIST)
+  for (uint k = 0u; k < uint(octree_root_ids.length()) && !done; ++k) {
+    uint prim = octree_root_ids[k];
+#else
+  uint count = params.accel_root_count;
+  for (uint k = 0u; k < count && !done; ++k) {
+    uint prim = params.accel_root_list[k >> 2u][k & 3u];
+#endif
+    bool hit = is_triangle(prim) ? consider_triangle(prim, o, d, tmin, best)
+                                 : consider_sphere(prim - params.num_triangles, o, d, tmin, best);
+    done = hit && any_hit;
+  }
+  return done;
+}
+
 // The traversal proper. The node being walked is (group, depth, cell, c): its children
 // are nodes[8 group + 1 ..] (children come in aligned groups of 8 after the root), it lies
 // at depth `depth` and mirrored integer position `cell`, and c is the next child the ray
@@ -105,6 +130,8 @@ bool octree_box_met(OctreeNode node, vec3 ct0, vec3 ct1, vec3 dq, uint flip, flo
 // height + 1 (8 for the deer, 13 for the 100k dragon): a node is kept at most once per level.
 Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   Hit best = Hit(tmax, OT_NO_PRIM, vec2(0.0f));
+  if (octree_root_list_hits(o, d, tmin, any_hit, best)) return best;
+  tmax = best.t;
   vec3 bmin = params.accel_min;
   vec3 bmax = params.accel_max;
   // Mirror negative components; a zero (or -0) component becomes a tiny positive one, so

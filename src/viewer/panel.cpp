@@ -169,6 +169,7 @@ void accel_section(const PanelInfo& info, const ViewState& w) {
             [](const AccelStats& s) { return fmt::format("{}", s.empty_leaves); });
   accel_row("height", info.octree, info.bvh, [](const AccelStats& s) { return fmt::format("{}", s.height); });
   accel_row("references", info.octree, info.bvh, [](const AccelStats& s) { return fmt::format("{}", s.references); });
+  accel_row("root list", info.octree, info.bvh, [](const AccelStats& s) { return fmt::format("{}", s.root_list); });
   accel_row("largest leaf", info.octree, info.bvh, [](const AccelStats& s) { return fmt::format("{}", s.max_leaf); });
   accel_row("memory", info.octree, info.bvh, [](const AccelStats& s) { return memory(s.bytes); });
   accel_row("build", info.octree, info.bvh,
