@@ -298,6 +298,40 @@ TEST(Render, KernelVariantsRenderTheSameImage) {
   EXPECT_FALSE(Renderer(test::gl().info(), spheres, RendererOptions{}).sphere_free());
 }
 
+// Moving an object rebuilds the accelerator in place; the picture must be the one a fresh
+// renderer of the moved scene makes. With the floor 2,000 units down only the floor and
+// the ceiling span half the scene's box; with it 2,000 units back instead, only the back
+// wall does. The trees have the same height, but the octree's root list changes, so the
+// kernels, which hold the list as constants, must be compiled anew (kept, they would miss
+// the back wall).
+TEST(Render, MovingAnObjectRendersAsAFreshRendererOfTheMovedScene) {
+  for (AccelKind kind : {AccelKind::Octree, AccelKind::Bvh}) {
+    Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+    s.render.width = s.render.height = 24;
+    Transform t = s.objects[0].transform;
+    t.translate.y -= 2000.0f;
+    s.set_transform(0, t);
+    RendererOptions options;
+    options.accel = kind;
+    Renderer moved(test::gl().info(), s, options);
+    moved.render_pass();
+    const std::vector<std::uint32_t> before = moved.accel_data().root_list;
+    const std::uint32_t height = moved.accel_stats().height;
+    t.translate += vec3(0.0f, 2000.0f, 2000.0f);
+    s.set_transform(0, t);
+    moved.object_moved(0);
+    if (kind == AccelKind::Octree) {
+      EXPECT_EQ(before, (std::vector<std::uint32_t>{0, 1, 2, 3}));
+      EXPECT_EQ(moved.accel_data().root_list, (std::vector<std::uint32_t>{4, 5}));
+      EXPECT_EQ(moved.accel_stats().height, height);
+    }
+    for (int i = 0; i < 2; ++i) moved.render_pass();
+    Renderer fresh(test::gl().info(), s, options);
+    for (int i = 0; i < 2; ++i) fresh.render_pass();
+    EXPECT_EQ(moved.accumulation(), fresh.accumulation()) << accel_name(kind);
+  }
+}
+
 TEST(Render, CountersCountEveryRay) {
   RenderCounters c;
   Scene zero = furnace_box(0.5, 1.0, 0, 16);
