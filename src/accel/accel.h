@@ -85,7 +85,7 @@ Aabb octree_content_box(const Aabb& cell, const gpu::OctreeNode& node);
 Accel build_bvh(const GpuScene& scene, const BvhParams& params);
 Accel build_accel(AccelKind kind, const GpuScene& scene, const AccelParams& params = {});
 // Writes what the traversals read of the accelerator besides its buffers into the kernel
-// parameters: the octree's root box and the length of its root list.
+// parameters: the octree's root box and its root list (length and ids).
 void set_accel_params(gpu::FrameParams& params, const Accel& accel);
 
 }  // namespace ot
