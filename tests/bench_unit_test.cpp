@@ -158,6 +158,41 @@ TEST(BenchReport, MarkdownIsLaidOutLikeTable62) {
   EXPECT_NE(md.find("2. the GPU driver ended shader loops early"), std::string::npos) << md;
 }
 
+TEST(BenchReport, EachScenesRateAsAShareOfTheFirstScenes) {
+  BenchResults r = example();
+  auto dragon = [&](const char* accel, double rays_per_second) {
+    RunRecord run;
+    run.scene = "dragon";
+    run.label = "4 Stanford dragon";
+    run.accel = accel;
+    run.model_triangles = 100000;
+    run.status = "measured";
+    run.rays_per_second = rays_per_second;
+    r.runs.push_back(run);
+  };
+  r.runs.pop_back();  // the failed brute force below instead
+  dragon("octree", 13098125.0 * 0.49);
+  dragon("bvh", 13098125.0 * 0.25);
+  RunRecord failed;
+  failed.scene = "dragon";
+  failed.accel = "none";
+  failed.status = "failed";
+  r.runs.push_back(failed);
+  std::string md = bench_markdown(r);
+  EXPECT_NE(md.find("| scene | triangles | octree | BVH | no accelerator | thesis, octree |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 bunny (simplified) | 336 | 100 % | 100 % | 100 % | 100 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 4 Stanford dragon | 100,000 | 49 % | 25 % | – | 76 % |"), std::string::npos) << md;
+
+  r.runs.push_back(r.runs.back());  // a brute-force rate far below the bunny's: two digits
+  r.runs.back().status = "measured";
+  r.runs.back().rays_per_second = 4439461.0 * 0.003;
+  r.runs.erase(r.runs.end() - 2);
+  EXPECT_NE(bench_markdown(r).find("| 49 % | 25 % | 0.3 % | 76 % |"), std::string::npos) << bench_markdown(r);
+
+  r.runs.resize(3);  // the bunny alone: nothing to compare
+  EXPECT_EQ(bench_markdown(r).find("as the scenes grow"), std::string::npos);
+}
+
 // A measured ray-casting row of the deer's diffuse rays.
 RaycastRecord deer_diffuse_row(const char* tracer, double rays_per_second) {
   RaycastRecord c;

@@ -323,6 +323,55 @@ std::string raycast_speedups(const std::vector<RaycastRecord>& rows) {
          table;
 }
 
+// The thesis's path-tracing rays per second with its octree (Table 6.2 of
+// ../shared/THESIS.md: GTX 950, 600x600), for its shares beside octrace's.
+double thesis_octree_rays_per_second(const std::string& scene) {
+  if (scene == "bunny") return 13098125.0;
+  if (scene == "deer") return 13393461.0;
+  if (scene == "hubble") return 11993942.0;
+  if (scene == "dragon") return 9979000.0;
+  return kNone;
+}
+
+// Each scene's path-tracing rays per second as a share of the first scene's, with the same
+// accelerator: how the rate holds up as the triangles grow (issue 3 asks the dragon to keep
+// half the bunny's with the octree; the thesis kept 76 %). Empty with fewer than two scenes.
+std::string scene_shares(const std::vector<RunRecord>& runs) {
+  const std::vector<std::string> accels = {"octree", "bvh", "none"};
+  auto rate = [&](const std::string& scene, const std::string& accel) {
+    for (const RunRecord& run : runs) {
+      if (run.scene == scene && run.accel == accel && run.status != "failed") return run.rays_per_second;
+    }
+    return kNone;
+  };
+  auto share = [](double v, double base) {
+    if (!has(v) || !has(base) || base <= 0.0) return std::string("–");
+    double pct = 100.0 * v / base;
+    return pct < 10.0 ? fmt::format("{:.2g} %", pct) : fmt::format("{:.0f} %", pct);
+  };
+  std::vector<const RunRecord*> scenes;  // the first run of each scene, in the table's order
+  for (const RunRecord& run : runs) {
+    if (scenes.empty() || scenes.back()->scene != run.scene) scenes.push_back(&run);
+  }
+  if (scenes.size() < 2) return "";
+  const std::string& first = scenes.front()->scene;
+  const bool thesis = has(thesis_octree_rays_per_second(first));
+  std::string s = fmt::format(
+      "\n## Rays per second as the scenes grow\n\nEach scene's path-tracing rays per second as a share of the {}'s, "
+      "with the same accelerator{}.\n\n",
+      first, thesis ? "; the thesis's are its octree's on its GPU (Table 6.2)" : "");
+  s += thesis ? "| scene | triangles | octree | BVH | no accelerator | thesis, octree |\n|---|---|---|---|---|---|\n"
+              : "| scene | triangles | octree | BVH | no accelerator |\n|---|---|---|---|---|\n";
+  for (const RunRecord* run : scenes) {
+    s += fmt::format("| {} | {} |", run->label, thousands(run->model_triangles));
+    for (const std::string& a : accels) s += fmt::format(" {} |", share(rate(run->scene, a), rate(first, a)));
+    if (thesis)
+      s += fmt::format(" {} |", share(thesis_octree_rays_per_second(run->scene), thesis_octree_rays_per_second(first)));
+    s += "\n";
+  }
+  return s;
+}
+
 // The -cpu rows' work per ray: what a structure saves in tests, what it costs in steps,
 // and how much of it SIMD lanes in lock step keep. Empty without counted rows.
 std::string raycast_work(const std::vector<RaycastRecord>& rows) {
@@ -455,6 +504,7 @@ std::string bench_markdown(const BenchResults& r) {
                      est ? " (measured)" : "", has(run.speedup) ? fmt::format("{:.1f}×", run.speedup) : "–");
   }
   s += notes.list();
+  s += scene_shares(r.runs);
 
   if (!r.raycast.empty()) {
     s += "\n## Ray casting alone\n\n";
