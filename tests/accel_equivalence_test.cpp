@@ -112,8 +112,17 @@ TEST(AccelEquivalence, CornellSceneWithSpheres) {
     gpu.spheres.push_back(
         {vec3(50.0f + 12.0f * i, 100.0f + 9.0f * (i % 7), 300.0f - 5.0f * i), 3.0f + (i % 5) * 8.0f, 0u, 0u, 0u, 0u});
   }
+  GpuScene big_ball = gpu;
   gpu.spheres.push_back({vec3(278, -1e5f, 280), 1e5f - 0.5f, 0u, 0u, 0u, 0u});  // a huge floor sphere
   expect_equivalent(gpu, 200000, 5);
+  // A ball filling half the box: the octree's root list then holds the walls' triangles
+  // and, after them, a sphere.
+  big_ball.spheres.push_back({vec3(278, 274, 280), 150.0f, 0u, 0u, 0u, 0u});
+  Accel octree = build_octree(big_ball, {}), bvh = build_bvh(big_ball, {});
+  ASSERT_EQ(octree.root_list.size(), 11u);
+  EXPECT_LT(octree.root_list[9], big_ball.triangles.size());
+  EXPECT_EQ(octree.root_list[10], big_ball.prim_count() - 1);
+  expect_equivalent(big_ball, octree, bvh, ray_set(big_ball, octree, 200000, 6));
 }
 
 TEST(AccelEquivalence, AfterMovingAnObject) {

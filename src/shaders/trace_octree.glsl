@@ -97,21 +97,28 @@ bool octree_box_met(OctreeNode node, vec3 ct0, vec3 ct1, vec3 dq, uint flip, flo
 // index of its own (as a leaf's test does, which costs llvmpipe about half as much again).
 #if defined(OT_ROOT_LIST)
 const uint octree_root_ids[] = uint[](OT_ROOT_LIST);
-#endif
-bool octree_root_list_hits(vec3 o, vec3 d, float tmin, bool any_hit, OT_INOUT(Hit) best) {
-  bool done = false;
-#if defined(OT_ROOT_LIST)
-  for (uint k = 0u; k < uint(octree_root_ids.length()) && !done; ++k) {
-    uint prim = octree_root_ids[k];
+uint octree_root_count() { return uint(octree_root_ids.length()); }
+uint octree_root_id(uint k) { return octree_root_ids[k]; }
 #else
-  uint count = params.accel_root_count;
-  for (uint k = 0u; k < count && !done; ++k) {
-    uint prim = params.accel_root_list[k >> 2u][k & 3u];
+uint octree_root_count() { return params.accel_root_count; }
+uint octree_root_id(uint k) { return params.accel_root_list[k >> 2u][k & 3u]; }
 #endif
-    bool hit = is_triangle(prim) ? consider_triangle(prim, o, d, tmin, best)
-                                 : consider_sphere(prim - params.num_triangles, o, d, tmin, best);
-    done = hit && any_hit;
+// The list ascends, so its triangles come first: two loops, as in leaf.glsl.
+bool octree_root_list_hits(vec3 o, vec3 d, float tmin, bool any_hit, OT_INOUT(Hit) best) {
+  uint count = octree_root_count();
+  bool done = false;
+  uint k = 0u;
+  for (; k < count && !done; ++k) {
+    uint prim = octree_root_id(k);
+#if !defined(OT_NO_SPHERES)
+    if (prim >= params.num_triangles) break;  // the spheres follow
+#endif
+    done = consider_triangle(prim, o, d, tmin, best) && any_hit;
   }
+#if !defined(OT_NO_SPHERES)
+  for (; k < count && !done; ++k)
+    done = consider_sphere(octree_root_id(k) - params.num_triangles, o, d, tmin, best) && any_hit;
+#endif
   return done;
 }
 
@@ -139,9 +146,21 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   uint a = 0u;
   vec3 ro = o;
   vec3 rd = d;
-  if (d.x < 0.0f) { ro.x = bmin.x + bmax.x - o.x; rd.x = -d.x; a |= 4u; }
-  if (d.y < 0.0f) { ro.y = bmin.y + bmax.y - o.y; rd.y = -d.y; a |= 2u; }
-  if (d.z < 0.0f) { ro.z = bmin.z + bmax.z - o.z; rd.z = -d.z; a |= 1u; }
+  if (d.x < 0.0f) {
+    ro.x = bmin.x + bmax.x - o.x;
+    rd.x = -d.x;
+    a |= 4u;
+  }
+  if (d.y < 0.0f) {
+    ro.y = bmin.y + bmax.y - o.y;
+    rd.y = -d.y;
+    a |= 2u;
+  }
+  if (d.z < 0.0f) {
+    ro.z = bmin.z + bmax.z - o.z;
+    rd.z = -d.z;
+    a |= 1u;
+  }
   rd = max(rd, vec3(1e-20f));
   const uint field = (1u << OT_OCTREE_BOX_BITS) - 1u;
   uint flip = ((a & 4u) != 0u ? field : 0u) | ((a & 2u) != 0u ? field << OT_OCTREE_BOX_BITS : 0u) |
@@ -188,7 +207,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
       // anyway, and pays for each variable a branch assigns.
       bool descend = node.count >= OT_OCTREE_INTERIOR && met;
       bool pop = !descend && next >= 8u;  // this node is done: resume the nearest kept one
-      bool push = descend && next < 8u;  // descending keeps this node if it has more ahead
+      bool push = descend && next < 8u;   // descending keeps this node if it has more ahead
       // Cannot overflow: the host sizes the stack to the tree. Were it to, the ray is flagged.
       if (push && sp + 1 >= OT_OCTREE_STACK) ot_loop_truncated = 1u;
       uint word = (group << 8u) | (depth << 3u) | next;
