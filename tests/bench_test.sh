@@ -81,6 +81,8 @@ for r in runs:
     for k in run_keys:
         need(k in r, f"run {tag} lacks {k}")
     need(r["status"] in ("measured", "estimated", "failed"), f"run {tag}: status {r['status']}")
+    need(r.get("rounds") == (0 if r["status"] == "failed" else 1) and r.get("slowest_rays_per_second") is None,
+         f"run {tag}: rounds {r.get('rounds')}, slowest {r.get('slowest_rays_per_second')} in a one-round table")
     need(bool(r["note"]), f"run {tag}: no note")
     if r["status"] == "failed":
         continue
@@ -189,6 +191,41 @@ for p in pts:
     pos = lambda v: isinstance(v, (int, float)) and v > 0
     if p["status"] == "measured" and not (pos(p["rays_per_second"]) and pos(p["primary_rays_per_second"])):
         bad.append("sweep point without rays/s")
+for line in bad:
+    print("  " + line)
+sys.exit(1 if bad else 0)
+PYEOF
+
+# The table in two rounds: every run is measured twice and keeps its faster round.
+"$O" bench --quick --scenes bunny,deer --accels none,octree --rounds 2 --no-scaling --no-raycast --no-plots \
+  --out "$T/r" > "$T/r.md" 2> "$T/r.err" || fail "bench --rounds 2 exited $?: $(tail -3 "$T/r.err")"
+grep -q "the table measured in 2 rounds, each run keeping its fastest" "$T/r/table.md" ||
+  fail "table.md does not say the table was measured in 2 rounds"
+"$PY" - "$T/r" <<'PYEOF' || fail "bench --rounds 2 output (above)"
+import json, os, sys
+b = json.load(open(os.path.join(sys.argv[1], "bench.json")))
+bad = []
+runs = b["runs"]
+if b["settings"]["rounds"] != 2:
+    bad.append(f'settings.rounds is {b["settings"]["rounds"]}')
+if sorted((r["scene"], r["accel"]) for r in runs) != [("bunny", "none"), ("bunny", "octree"), ("deer", "none"),
+                                                       ("deer", "octree")]:
+    bad.append(f"runs: {[(r['scene'], r['accel']) for r in runs]} (each run once, with its best round)")
+for r in runs:
+    tag = f'{r["scene"]}/{r["accel"]}'
+    if r["status"] == "failed":
+        bad.append(f"run {tag} failed: {r['note']}")
+        continue
+    if r["rounds"] != 2:
+        bad.append(f"run {tag}: {r['rounds']} rounds")
+    if not (0 < r["slowest_rays_per_second"] <= r["rays_per_second"]):
+        bad.append(f"run {tag}: slowest round {r['slowest_rays_per_second']}, kept {r['rays_per_second']}")
+    if "the fastest of 2 rounds" not in r["note"]:
+        bad.append(f"run {tag}: the note does not name the rounds: {r['note']}")
+    if r["accel"] == "octree":
+        none = [n for n in runs if n["scene"] == r["scene"] and n["accel"] == "none"][0]
+        if abs(r["speedup"] - r["rays_per_second"] / none["rays_per_second"]) > 1e-9 * r["speedup"]:
+            bad.append(f"run {tag}: the speed-up is not the kept rounds' ratio")
 for line in bad:
     print("  " + line)
 sys.exit(1 if bad else 0)

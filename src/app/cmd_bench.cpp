@@ -204,7 +204,9 @@ std::function<int()> add_bench_command(CLI::App& c) {
   c.add_option("--depths", f->depths, "Sweep: depth limits (default 8,10,12,14,16)")
       ->delimiter(',')
       ->check(CLI::Range(0, kOctreeMaxDepth));
-  c.add_option("--rounds", f->rounds, "Sweep: times the grid is measured; each point keeps its best (default 2)")
+  c.add_option(
+       "--rounds", f->rounds,
+       "Times the table (or the sweep's grid) is measured; each run keeps its fastest (default: 1, the sweep 2)")
       ->check(CLI::Range(1, 100));
   c.add_flag("--quiet,-q", f->quiet, "No progress and no table on the terminal");
   add_accel_flags(c, f->accel_flags);
@@ -216,7 +218,7 @@ std::function<int()> add_bench_command(CLI::App& c) {
       reject_with_sweep(c, {"--octree-leaf", "--octree-depth", "--bvh-leaf"});
       return run_sweep_command(c, *f);
     }
-    for (const char* n : {"--leaf-sizes", "--depths", "--rounds"}) {
+    for (const char* n : {"--leaf-sizes", "--depths"}) {
       if (c.count(n) > 0) throw Error(fmt::format("{} needs --sweep-octree", n));
     }
     bench::BenchOptions o;
@@ -244,6 +246,7 @@ std::function<int()> add_bench_command(CLI::App& c) {
     o.max_depth = f->max_depth;
     if (f->diffuse_rays > 0) o.diffuse_rays = f->diffuse_rays;
     if (f->repeat > 0) o.repeats = f->repeat;
+    if (f->rounds > 0) o.rounds = f->rounds;
     o.scaling = !f->no_scaling;
     o.raycast = !f->no_raycast;
     o.embree = !f->no_embree;

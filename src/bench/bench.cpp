@@ -88,7 +88,23 @@ struct Outcome {
   std::optional<RenderMeasurement> m;
   std::string error;
   bool interrupted = false;
+  std::vector<double> rates;  // rays per second of every round that measured
 };
+
+// Keeps the faster of two rounds of one run: other work on a shared machine only ever
+// slows a measurement down.
+void keep_faster(Outcome& best, Outcome next) {
+  if (!next.m) {
+    if (!best.m) best.error = std::move(next.error);
+    return;
+  }
+  const double rate = rays_per_second(next.m->sample);
+  best.rates.push_back(rate);
+  if (best.m && rays_per_second(best.m->sample) >= rate) return;
+  best.m = std::move(next.m);
+  best.interrupted = next.interrupted;
+  best.error.clear();
+}
 
 // Extrapolates each run of one scene and fills its record; `reference` is the run that
 // completed the most passes.
@@ -144,6 +160,13 @@ void finish_scene_records(std::vector<RunRecord>& records, const std::vector<Out
             fmt::format("; note: {:.4g} rays hit per pass here, {:.4g} in the {} run", *own, *ref_rays, ref_accel);
       }
       if (outcomes[i].interrupted) r.note += " (the benchmark was interrupted)";
+      const std::vector<double>& rates = outcomes[i].rates;
+      r.rounds = static_cast<int>(rates.size());
+      if (rates.size() > 1) {
+        r.slowest_rays_per_second = *std::min_element(rates.begin(), rates.end());
+        r.note += fmt::format("; the fastest of {} rounds (the slowest: {:.0f} rays/s)", rates.size(),
+                              r.slowest_rays_per_second);
+      }
     } catch (const Error& e) {
       r.status = "failed";
       r.note = e.what();
@@ -341,6 +364,51 @@ void raycast_scene(const std::string& series, const std::string& name, const Sce
   }
 }
 
+// One scene of the table, loaded once for all rounds, with its records (what is known
+// before measuring) and each accelerator's fastest outcome so far.
+struct TableScene {
+  BenchScene bench;
+  std::optional<Scene> scene;
+  std::string load_error;
+  std::vector<RunRecord> records;
+  std::vector<Outcome> outcomes;
+};
+
+TableScene load_table_scene(const BenchScene& bs, const BenchOptions& o) {
+  TableScene ts{bs, std::nullopt, {}, std::vector<RunRecord>(o.accels.size()), std::vector<Outcome>(o.accels.size())};
+  double load_seconds = kNone;
+  try {
+    const auto t = Clock::now();
+    Scene scene = load_scene(bs.file);
+    load_seconds = since(t);
+    scene.render.width = o.width;
+    scene.render.height = o.height;
+    scene.render.spp = o.spp;
+    if (o.max_depth >= 0) scene.render.max_depth = o.max_depth;
+    if (scene.triangles().empty() && scene.spheres().empty())
+      throw Error(bs.file.string(), "has no triangles or spheres to measure");
+    ts.scene = std::move(scene);
+  } catch (const Error& e) {
+    ts.load_error = e.what();
+  }
+  for (std::size_t i = 0; i < o.accels.size(); ++i) {
+    RunRecord& r = ts.records[i];
+    r.scene = bs.name;
+    r.label = bs.label;
+    r.scene_file = bs.file.string();
+    r.accel = accel_str(o.accels[i]);
+    r.width = o.width;
+    r.height = o.height;
+    r.spp = o.spp;
+    r.load_seconds = load_seconds;
+    if (ts.scene) {
+      r.max_depth = ts.scene->render.max_depth;
+      r.model_triangles = num(model_triangles(*ts.scene));
+    }
+  }
+  return ts;
+}
+
 std::vector<AccelKind> accelerated_first(std::vector<AccelKind> accels) {
   std::stable_partition(accels.begin(), accels.end(), [](AccelKind k) { return k != AccelKind::None; });
   return accels;
@@ -387,6 +455,7 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
   st.scaling_budget_seconds = o.scaling_budget_seconds;
   st.diffuse_rays = o.diffuse_rays;
   st.repeats = o.repeats;
+  st.rounds = o.rounds;
   st.brute_tests = o.brute_tests;
   st.octree_params = fmt::format("leaf {}, depth {}, root list {}", o.params.octree.leaf_size,
                                  o.params.octree.max_depth, o.params.octree.root_list);
@@ -399,8 +468,9 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
   results.embree = "absent: octrace was built without Embree (libembree-dev not found by CMake)";
 #endif
 
-  const int steps_total = static_cast<int>(scenes.size() * (o.accels.size() + (o.raycast ? 1 : 0)) +
-                                           (scaling ? scaling_meshes().size() : 0));
+  const int steps_total =
+      static_cast<int>(scenes.size() * (o.accels.size() * static_cast<std::size_t>(o.rounds) + (o.raycast ? 1 : 0)) +
+                       (scaling ? scaling_meshes().size() : 0));
   Steps steps(steps_total, progress);
   auto save = [&] {
     results.machine.finished = local_time_iso();
@@ -409,74 +479,56 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
     write_bench_reports(o.out, results);
   };
 
+  // The table: every scene with every accelerator, `rounds` times over (all scenes in
+  // each round, so that a spell of other work on the machine falls on one round of each
+  // rather than on all rounds of one scene); each run keeps its fastest round.
+  std::vector<TableScene> table;
   for (const BenchScene& bs : scenes) {
     if (stop.load()) break;
-    std::optional<Scene> scene;
-    std::string load_error;
-    double load_seconds = kNone;
-    try {
-      const auto t = Clock::now();
-      scene = load_scene(bs.file);
-      load_seconds = since(t);
-      scene->render.width = o.width;
-      scene->render.height = o.height;
-      scene->render.spp = o.spp;
-      if (o.max_depth >= 0) scene->render.max_depth = o.max_depth;
-      if (scene->triangles().empty() && scene->spheres().empty())
-        throw Error(bs.file.string(), "has no triangles or spheres to measure");
-    } catch (const Error& e) {
-      load_error = e.what();
-      scene.reset();
-    }
-    std::vector<RunRecord> records(o.accels.size());
-    std::vector<Outcome> outcomes(o.accels.size());
-    for (std::size_t i = 0; i < o.accels.size(); ++i) {
-      RunRecord& r = records[i];
-      r.scene = bs.name;
-      r.label = bs.label;
-      r.scene_file = bs.file.string();
-      r.accel = accel_str(o.accels[i]);
-      r.width = o.width;
-      r.height = o.height;
-      r.spp = o.spp;
-      r.load_seconds = load_seconds;
-      if (scene) {
-        r.max_depth = scene->render.max_depth;
-        r.model_triangles = num(model_triangles(*scene));
-      }
-    }
-    for (AccelKind kind : accelerated_first(o.accels)) {
-      const std::size_t i =
-          static_cast<std::size_t>(std::find(o.accels.begin(), o.accels.end(), kind) - o.accels.begin());
-      steps.begin(fmt::format("{} {}", bs.name, accel_str(kind)));
-      if (!scene) {
-        outcomes[i].error = load_error;
-      } else if (stop.load()) {
-        outcomes[i].error = "not run: the benchmark was interrupted";
-      } else {
-        RenderBudget budget{o.spp, o.budget_seconds, 256, &stop};
-        try {
-          outcomes[i].m = measure_render(gl, *scene, kind, o.params, budget, sample_progress(steps, budget));
-          outcomes[i].interrupted = stop.load();
-        } catch (const Error& e) {
-          outcomes[i].error = e.what();
+    table.push_back(load_table_scene(bs, o));
+  }
+  const std::size_t first_run = results.runs.size();
+  for (int round = 0; round < o.rounds && !stop.load(); ++round) {
+    const std::string of_rounds = o.rounds > 1 ? fmt::format(" (round {} of {})", round + 1, o.rounds) : "";
+    results.runs.resize(first_run);
+    for (TableScene& ts : table) {
+      for (AccelKind kind : accelerated_first(o.accels)) {
+        const std::size_t i =
+            static_cast<std::size_t>(std::find(o.accels.begin(), o.accels.end(), kind) - o.accels.begin());
+        steps.begin(fmt::format("{} {}{}", ts.bench.name, accel_str(kind), of_rounds));
+        Outcome outcome;
+        if (!ts.scene) {
+          outcome.error = ts.load_error;
+        } else if (stop.load()) {
+          outcome.error = "not run: the benchmark was interrupted";
+        } else {
+          RenderBudget budget{o.spp, o.budget_seconds, 256, &stop};
+          try {
+            outcome.m = measure_render(gl, *ts.scene, kind, o.params, budget, sample_progress(steps, budget));
+            outcome.interrupted = stop.load();
+          } catch (const Error& e) {
+            outcome.error = e.what();
+          }
         }
+        keep_faster(ts.outcomes[i], std::move(outcome));
+        steps.end();
       }
-      steps.end();
-    }
-    finish_scene_records(records, outcomes);
-    results.runs.insert(results.runs.end(), records.begin(), records.end());
-    save();
-    if (o.raycast) {
-      steps.begin("raycast " + bs.name);
-      if (scene && !stop.load()) {
-        GpuScene gpu = build_gpu_scene(*scene);
-        raycast_scene("table", bs.name, *scene, gpu, o.accels, o, gl, results.raycast,
-                      [&](double f, double rate, const std::string& what) { steps.update(f, rate, what); });
-      }
-      steps.end();
+      std::vector<RunRecord> records = ts.records;
+      finish_scene_records(records, ts.outcomes);
+      results.runs.insert(results.runs.end(), records.begin(), records.end());
       save();
     }
+  }
+  for (TableScene& ts : table) {
+    if (!o.raycast) break;
+    steps.begin("raycast " + ts.bench.name);
+    if (ts.scene && !stop.load()) {
+      GpuScene gpu = build_gpu_scene(*ts.scene);
+      raycast_scene("table", ts.bench.name, *ts.scene, gpu, o.accels, o, gl, results.raycast,
+                    [&](double f, double rate, const std::string& what) { steps.update(f, rate, what); });
+    }
+    steps.end();
+    save();
   }
 
   if (scaling) {

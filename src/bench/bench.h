@@ -29,6 +29,7 @@ struct BenchOptions {
   bool cpu_raycast = true;  // ray casting also on one CPU thread, by the traversal's C++ mirror
   std::size_t diffuse_rays = 1 << 20;
   int repeats = 3;
+  int rounds = 1;            // the table is measured this many times; each run keeps its fastest
   double brute_tests = 5e8;  // brute-force ray casting: about this many ray-primitive tests
   AccelParams params;
   std::string command;  // the command line, for the report

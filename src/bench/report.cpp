@@ -71,6 +71,8 @@ const std::vector<Column<RunRecord>>& run_columns() {
       OT_NUM(rays_hit),
       OT_NUM(rays_hit_per_pass),
       OT_NUM(rays_per_second),
+      OT_INT(rounds),
+      OT_NUM(slowest_rays_per_second),
       OT_NUM(speedup),
       OT_NUM(gpu_bytes),
       OT_NUM(gpu_memory_mb),
@@ -465,10 +467,11 @@ std::string bench_markdown(const BenchResults& r) {
   s += fmt::format("`{}`\n\n", st.command);
   s += machine_markdown(r.machine, r.octrace_version);
   s += fmt::format(
-      "- Settings: {}×{} pixels, {} samples per pixel (frames), max depth {}; a budget of {} per run{}; octree {}, BVH "
-      "{}\n\n",
+      "- Settings: {}×{} pixels, {} samples per pixel (frames), max depth {}; a budget of {} per run{}{}; octree {}, "
+      "BVH {}\n\n",
       st.width, st.height, st.spp, st.max_depth >= 0 ? std::to_string(st.max_depth) : "as in the scene",
       st.budget_seconds > 0.0 ? fmt::format("{:.0f} s", st.budget_seconds) : "none", st.quick ? " (--quick)" : "",
+      st.rounds > 1 ? fmt::format("; the table measured in {} rounds, each run keeping its fastest", st.rounds) : "",
       st.octree_params, st.bvh_params);
 
   s += "## Table 6.2, reproduced\n\n";

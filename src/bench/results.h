@@ -28,6 +28,8 @@ struct RunRecord {
   double rays = kNone, rays_hit = kNone;
   double rays_per_second = kNone;  // rays that hit (camera, bounce, shadow) per second
   double rays_hit_per_pass = kNone;
+  int rounds = 0;                          // rounds that measured this run; the fastest is kept
+  double slowest_rays_per_second = kNone;  // of those rounds, where there were several
   // Totals for `spp` passes: measured, or extrapolated.
   std::string estimate_basis;  // "measured", "rays" or "work" (see extrapolate.h)
   double total_seconds = kNone, ms_per_frame = kNone;
@@ -79,7 +81,7 @@ struct BenchSettings {
   std::size_t diffuse_rays = 0;
   int repeats = 1;
   double brute_tests = 0.0;
-  int rounds = 1;  // the sweep's
+  int rounds = 1;  // measurements of each run of the table (or point of the sweep); the best is kept
   std::string octree_params, bvh_params;
   std::string command;
 };
