@@ -29,6 +29,7 @@ expect_error "unknown accelerator" "unknown accelerator \"kdtree\"" "$O" bench -
 expect_error "repeated accelerator" "given twice" "$O" bench --accels bvh,bvh --no-plots
 expect_error "unknown scene" "unknown scene \"moon\"" "$O" bench --scenes moon --no-plots
 expect_error "sweep flag without sweep" "needs --sweep-octree" "$O" bench --depths 8 --no-plots
+expect_error "rounds out of range" "--rounds: Value 0 not in range" "$O" bench --rounds 0 --no-plots
 expect_error "flag the sweep does not take" "does not apply" "$O" bench --sweep-octree --accels bvh --no-plots
 expect_error "unwritable output" "cannot create the output folder" "$O" bench --out /proc/no/such --no-plots
 

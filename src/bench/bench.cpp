@@ -372,10 +372,14 @@ struct TableScene {
   std::string load_error;
   std::vector<RunRecord> records;
   std::vector<Outcome> outcomes;
+  std::vector<RunRecord> finished;  // the records with the fastest outcomes, once measured
 };
 
 TableScene load_table_scene(const BenchScene& bs, const BenchOptions& o) {
-  TableScene ts{bs, std::nullopt, {}, std::vector<RunRecord>(o.accels.size()), std::vector<Outcome>(o.accels.size())};
+  TableScene ts;
+  ts.bench = bs;
+  ts.records.resize(o.accels.size());
+  ts.outcomes.resize(o.accels.size());
   double load_seconds = kNone;
   try {
     const auto t = Clock::now();
@@ -487,10 +491,8 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
     if (stop.load()) break;
     table.push_back(load_table_scene(bs, o));
   }
-  const std::size_t first_run = results.runs.size();
   for (int round = 0; round < o.rounds && !stop.load(); ++round) {
     const std::string of_rounds = o.rounds > 1 ? fmt::format(" (round {} of {})", round + 1, o.rounds) : "";
-    results.runs.resize(first_run);
     for (TableScene& ts : table) {
       for (AccelKind kind : accelerated_first(o.accels)) {
         const std::size_t i =
@@ -513,9 +515,11 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
         keep_faster(ts.outcomes[i], std::move(outcome));
         steps.end();
       }
-      std::vector<RunRecord> records = ts.records;
-      finish_scene_records(records, ts.outcomes);
-      results.runs.insert(results.runs.end(), records.begin(), records.end());
+      // The reports always hold every scene measured so far, each with its best rounds.
+      ts.finished = ts.records;
+      finish_scene_records(ts.finished, ts.outcomes);
+      results.runs.clear();
+      for (const TableScene& t : table) results.runs.insert(results.runs.end(), t.finished.begin(), t.finished.end());
       save();
     }
   }
