@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # octrace's command line end to end: bad input gets one line "octrace: error: ..." and
-# exit 1; renders write what was asked; Ctrl-C and SIGTERM keep the image and a
-# checkpoint, exit 130, and the checkpoint resumes; merge combines seeds.
+# exit 1; renders write what was asked, the same picture with every accelerator; stats
+# says what the tree is; Ctrl-C and SIGTERM keep the image and a checkpoint, exit 130, and
+# the checkpoint resumes; merge combines seeds.
 # Run by CTest with OCTRACE (the binary) and ROOT (the source tree) set.
 set -u
 O=$OCTRACE
@@ -62,10 +63,40 @@ done
 for key in seconds setup_seconds spp width height rays rays_hit rays_per_second accel triangles spheres build_seconds gpu_bytes renderer; do
   grep -q "\"$key\"" "$T/stats.json" || fail "stats.json lacks $key"
 done
+# The same scene and seed give the same picture whichever accelerator traces it, bit for bit.
+for accel in none octree bvh; do
+  "$O" render "$S" --accel $accel --seed 7 --out "$T/accel-$accel.pfm" "${small[@]}" || fail "render --accel $accel"
+done
+cmp -s "$T/accel-none.pfm" "$T/accel-octree.pfm" || fail "render --accel none and --accel octree differ"
+cmp -s "$T/accel-none.pfm" "$T/accel-bvh.pfm" || fail "render --accel none and --accel bvh differ"
 "$O" stats "$S" --json > "$T/octree.json" || fail "stats --json"
 for key in triangles spheres nodes leaves empty_leaves height references root_list max_leaf bytes build_seconds skipped_degenerate; do
   grep -q "\"$key\"" "$T/octree.json" || fail "stats --json lacks $key"
 done
+"$O" stats "$S" > "$T/octree.txt" || fail "stats"
+printf '{"camera": {"position": [0.3, 0.3, 4], "look_at": [0.3, 0.3, 0]},\n "objects": [{"type": "mesh", "file": "%s"}]}\n' \
+  "$ROOT/tests/data/nan_inf.obj" > "$T/nan_inf.json"
+"$O" stats "$T/nan_inf.json" --json > "$T/nan_inf_stats.json" || fail "stats of a mesh with NaN and inf vertices"
+# The values: the bunny's 336 triangles and the box's 12 (its 10 walls kept in the root
+# list), a tree of whole groups of 8, bytes that are its nodes and indices, the text form
+# saying the same, and nan_inf.obj's three unusable triangles of four skipped.
+python3 - "$T/octree.json" "$T/octree.txt" "$T/nan_inf_stats.json" <<'PY' || fail "stats: values"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert (s["accel"], s["triangles"], s["spheres"], s["root_list"]) == ("octree", 348, 0, 10), s
+interior = s["nodes"] - s["leaves"]
+assert interior >= 1 and s["nodes"] == 1 + 8 * interior, s
+assert 0 <= s["empty_leaves"] < s["leaves"] and s["height"] >= 1, s
+assert s["references"] >= s["triangles"] - s["root_list"] and 1 <= s["max_leaf"] <= 16, s
+assert s["bytes"] == 16 * s["nodes"] + 4 * (s["references"] + s["root_list"]), s
+assert s["build_seconds"] > 0 and s["skipped_degenerate"] == 0, s
+text = dict(line.split(None, 1) for line in open(sys.argv[2]) if line.strip())
+for key in ("triangles", "spheres", "nodes", "leaves", "empty_leaves", "height", "references", "max_leaf", "bytes",
+            "skipped_degenerate"):
+    assert int(text[key]) == s[key], (key, text[key], s[key])
+bad = json.load(open(sys.argv[3]))
+assert (bad["triangles"], bad["skipped_degenerate"]) == (4, 3), bad
+PY
 "$O" stats "$S" --accel bvh > /dev/null || fail "stats --accel bvh"
 
 # Ray casting with the CPU mirror: rays per second, and the work per ray it counts (brute

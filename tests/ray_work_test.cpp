@@ -1,8 +1,9 @@
 // ray_work.cpp: a ray's work recorded in order (steps, then the tests of the leaf they led
 // to), the lock-step models of the three traversals' loops on hand-made lanes, the lanes'
 // occupancy, and the counts of the real kernels (cpu_trace.cpp's count_work): brute force
-// tests every primitive, a ray that misses the root costs nothing, and counting never
-// changes a hit.
+// tests every primitive, a ray that misses the root costs nothing, counting never changes
+// a hit, and a shadow ray stops at its first occluder.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "accel/cpu_trace.h"
@@ -147,6 +148,50 @@ TEST(RayWork, ARayMissingTheOctreeCostsNothing) {
   EXPECT_EQ(CpuTracer(gpu, octree).closest(away, &listed).prim, OT_NO_PRIM);
   EXPECT_EQ(listed.steps(), 0u);
   EXPECT_EQ(listed.tests(), 4u);
+}
+
+// Twelve full-width quads stacked along z, 24 triangles that one ray up the z axis crosses:
+// a closest-hit query tests every triangle of the leaf (or list) that holds them, an
+// any-hit (shadow) query stops at the first occluder, whichever accelerator answers it.
+TEST(RayWork, ShadowRaysStopAtTheFirstOccluder) {
+  std::string objects;
+  for (int k = 0; k < 12; ++k) {
+    objects += fmt::format(R"({}{{"type": "quad", "origin": [-1, -1, {}], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0],
+      "material": "plain"}})",
+                           k ? ", " : "", 0.1 * k);
+  }
+  GpuScene gpu = build_gpu_scene(test::scene_from_json(
+      R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "materials": {"plain": {}}, "objects": [)" +
+      objects + "]}"));
+  ASSERT_EQ(gpu.prim_count(), 24u);
+  const gpu::RayQuery up{vec3(0.1f, 0.2f, -1.0f), 0.0f, vec3(0.0f, 0.0f, 1.0f), kInf};
+  const gpu::RayQuery short_of_them{up.origin, 0.0f, up.dir, 0.5f};  // ends before z = 0
+  AccelParams one_leaf;  // the octree: every triangle in one leaf, none in the root list
+  one_leaf.octree.leaf_size = 64;
+  one_leaf.octree.root_list = 0;
+  AccelParams big_leaves;  // the BVH: leaves of several quads (its SAH still splits)
+  big_leaves.bvh.leaf_size = 64;
+  struct Case {
+    const char* name;
+    AccelKind kind;
+    AccelParams params;
+    std::uint32_t closest_tests;  // the fewest tests the closest hit can take
+  };
+  for (const Case& c :
+       {Case{"brute force", AccelKind::None, {}, 24}, Case{"octree, one leaf", AccelKind::Octree, one_leaf, 24},
+        Case{"octree, root list", AccelKind::Octree, {}, 16}, Case{"BVH, big leaves", AccelKind::Bvh, big_leaves, 3}}) {
+    Accel accel = build_accel(c.kind, gpu, c.params);
+    CpuTracer tracer(gpu, accel);
+    RayWork closest, any;
+    gpu::HitRecord hit = tracer.closest(up, &closest);
+    EXPECT_NE(hit.prim, OT_NO_PRIM) << c.name;
+    EXPECT_FLOAT_EQ(hit.t, 1.0f) << c.name;
+    EXPECT_GE(closest.tests(), c.closest_tests) << c.name;
+    EXPECT_TRUE(tracer.any(up, &any)) << c.name;
+    EXPECT_GE(any.tests(), 1u) << c.name;
+    EXPECT_LE(any.tests(), 2u) << c.name << ": a shadow ray stops at its first occluder (one of the first quad's two)";
+    EXPECT_FALSE(tracer.any(short_of_them)) << c.name;
+  }
 }
 
 }  // namespace

@@ -35,22 +35,31 @@ CpuTracer::CpuTracer(const GpuScene& scene, const Accel& accel) : kind_(accel.ki
   }
 }
 
-gpu::HitRecord CpuTracer::closest(const gpu::RayQuery& r, RayWork* work) const {
-  auto trace = [&](auto& k) {
-    auto hit = k.trace_closest(r.origin, r.dir, r.tmin, r.tmax);
-    return gpu::HitRecord{hit.t, hit.prim, hit.uv.x, hit.uv.y};
-  };
-  if (!work) return std::visit(trace, kernel_);
+namespace {
+
+// Runs `query` on the plain kernel, or with `work` on the counting one.
+template <class Plain, class Counting, class Query>
+auto run_kernel(Plain& plain, Counting& counting, RayWork* work, Query query) {
+  if (!work) return std::visit(query, plain);
   return std::visit(
       [&](auto& k) {
         k.work = work;
-        return trace(k);
+        return query(k);
       },
-      counting_);
+      counting);
 }
 
-bool CpuTracer::any(const gpu::RayQuery& r) const {
-  return std::visit([&](auto& k) { return k.trace_any(r.origin, r.dir, r.tmin, r.tmax); }, kernel_);
+}  // namespace
+
+gpu::HitRecord CpuTracer::closest(const gpu::RayQuery& r, RayWork* work) const {
+  return run_kernel(kernel_, counting_, work, [&](auto& k) {
+    auto hit = k.trace_closest(r.origin, r.dir, r.tmin, r.tmax);
+    return gpu::HitRecord{hit.t, hit.prim, hit.uv.x, hit.uv.y};
+  });
+}
+
+bool CpuTracer::any(const gpu::RayQuery& r, RayWork* work) const {
+  return run_kernel(kernel_, counting_, work, [&](auto& k) { return k.trace_any(r.origin, r.dir, r.tmin, r.tmax); });
 }
 
 CpuCast cast_on_cpu(const CpuTracer& tracer, const std::vector<gpu::RayQuery>& rays) {

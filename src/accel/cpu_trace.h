@@ -20,7 +20,7 @@ public:
 
   // With `work`, the traversal's steps and tests are counted into it.
   gpu::HitRecord closest(const gpu::RayQuery& ray, RayWork* work = nullptr) const;
-  bool any(const gpu::RayQuery& ray) const;
+  bool any(const gpu::RayQuery& ray, RayWork* work = nullptr) const;
   AccelKind kind() const { return kind_; }
 
 private:

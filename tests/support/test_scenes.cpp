@@ -240,6 +240,10 @@ std::vector<gpu::RayQuery> special_rays(const GpuScene& scene, const Accel& octr
     return vec3(r * std::cos(phi), r * std::sin(phi), z);
   };
   auto point_in = [&](const Aabb& b) { return b.min + b.extent() * vec3(u(rng), u(rng), u(rng)); };
+  auto signed_zero = [&] { return u(rng) < 0.5f ? 0.0f : -0.0f; };
+  auto random_triangle = [&] {
+    return scene.triangles[std::uniform_int_distribution<std::size_t>(0, scene.triangles.size() - 1)(rng)];
+  };
   const float zeros[] = {0.0f, -0.0f, 1e-30f, -1e-30f, 1e-45f, -1e-45f, 1e-7f};
   std::vector<gpu::RayQuery> rays;
   rays.reserve(count);
@@ -249,43 +253,53 @@ std::vector<gpu::RayQuery> special_rays(const GpuScene& scene, const Accel& octr
     vec3 o = point_in(box);
     vec3 d = random_dir();
     float tmin = 0.0f, tmax = kInf;
-    int axis = static_cast<int>(i / 7 % 3);
-    switch (i % 7) {
+    int axis = static_cast<int>(i / 8 % 3);
+    switch (i % 8) {
       case 0:  // origin on a splitting plane, direction in that plane (+0 or -0 across it)
         o[axis] = mid[axis];
-        d[axis] = zeros[i / 21 % 7];
+        d[axis] = zeros[i / 24 % 7];
         break;
-      case 1:  // axis-parallel ray with exact zeros elsewhere, origin outside the root
-        d = vec3(zeros[i / 7 % 2]);
-        d[axis] = i / 21 % 2 ? 1.0f : -1.0f;
+      case 1:  // axis-parallel ray, +0 or -0 elsewhere (each sign on its own), origin outside the root
+        d = vec3(signed_zero(), signed_zero(), signed_zero());
+        d[axis] = u(rng) < 0.5f ? 1.0f : -1.0f;
         o[axis] = d[axis] > 0 ? root.min[axis] - 1.0f : root.max[axis] + 1.0f;
         break;
       case 2: {  // along an edge of a node's cell (two coordinates on planes)
         int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
         o[a1] = u(rng) < 0.5f ? box.min[a1] : mid[a1];
         o[a2] = u(rng) < 0.5f ? box.max[a2] : mid[a2];
-        d = vec3(0.0f);
+        d = vec3(signed_zero(), signed_zero(), signed_zero());
         d[axis] = u(rng) < 0.5f ? 1.0f : -1.0f;
         o[axis] = d[axis] > 0 ? root.min[axis] - 0.5f : root.max[axis] + 0.5f;
         break;
       }
       case 3: {  // through a mesh vertex
-        const gpu::Triangle& t =
-            scene.triangles[std::uniform_int_distribution<std::size_t>(0, scene.triangles.size() - 1)(rng)];
-        vec3 target = i % 2 ? t.v0 : t.v0 + t.e1;
+        const gpu::Triangle& t = random_triangle();
+        vec3 target = i / 8 % 2 ? t.v0 : t.v0 + t.e1;
         o = point_in(root);
         d = glm::normalize(target - o);
         break;
       }
-      case 4:  // a clipped t range
+      case 4: {  // through a point of a mesh edge, grazing the triangles that share it
+        const gpu::Triangle& t = random_triangle();
+        vec3 corners[] = {t.v0, t.v0 + t.e1, t.v0 + t.e2};
+        int edge = static_cast<int>(i / 8 % 3);
+        vec3 target = glm::mix(corners[edge], corners[(edge + 1) % 3], u(rng));
+        o = point_in(root);
+        d = glm::normalize(target - o);
+        break;
+      }
+      case 5:  // a clipped t range
         tmin = u(rng) * glm::length(root.extent()) * 0.3f;
         tmax = tmin + u(rng) * glm::length(root.extent()) * 0.5f;
         break;
-      case 5:  // tiny direction components, not renormalised so that they survive
-        d[axis] = zeros[2 + i / 7 % 5];
+      case 6:  // tiny direction components, not renormalised so that they survive; every
+               // other such ray's whole direction 2^-60 or 2^60 long
+        d[axis] = zeros[2 + i / 24 % 5];
+        if (i / 8 % 2) d *= i / 16 % 2 ? 0x1p-60f : 0x1p60f;
         break;
       default:  // origin at a cell corner, pointing anywhere
-        o = vec3(i % 2 ? box.min.x : mid.x, i % 3 ? box.min.y : mid.y, i % 5 ? mid.z : box.max.z);
+        o = vec3(i / 8 % 2 ? box.min.x : mid.x, i / 8 % 3 ? box.min.y : mid.y, i / 8 % 5 ? mid.z : box.max.z);
         break;
     }
     if (glm::length(d) == 0.0f || !finite(d)) continue;

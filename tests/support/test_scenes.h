@@ -1,7 +1,8 @@
 // Scenes and ray sets the tests share: scenes written inline as JSON, the models of
 // assets/models (scripts/get-assets.sh brings them), random rays and the special rays
-// that stress a traversal (axis-parallel, +0/-0 and tiny components, origins on splitting
-// planes and inside nodes, rays grazing cell edges and mesh vertices, clipped t ranges).
+// that stress a traversal (axis-parallel, +0/-0 and tiny components, directions 2^-60 and
+// 2^60 long, origins on splitting planes and inside nodes, rays grazing cell edges, mesh
+// vertices and mesh edges, clipped t ranges).
 #pragma once
 #include <memory>
 #include <string>
