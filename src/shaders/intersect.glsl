@@ -10,6 +10,12 @@
 // lies beyond the hit by this factor: a primitive that rounding puts nearer is still found.
 #define OT_T_SLACK 1.0001f
 
+// The least magnitude the traversals give a direction component (a zero one included), so
+// that no plane or slab parameter is 0 * inf: 1e-20 of the largest component, whatever the
+// direction's length, so that the walked ray drifts by 1e-20 of the distance it travels,
+// far below the build's margin; and at least 1e-30, a normal float.
+float direction_floor(vec3 d) { return max(1e-20f * max(abs(d.x), max(abs(d.y), abs(d.z))), 1e-30f); }
+
 // Set when a loop of the kernels ended before its own exit condition. Mesa's llvmpipe gives
 // each invocation one budget of 65535 loop iterations, shared by every loop, and silently
 // leaves loops once it is spent; the kernels report that (OT_COUNTER_TRUNCATED) rather

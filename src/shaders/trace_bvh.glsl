@@ -51,10 +51,11 @@ float bvh_enter(uint i, vec3 o, vec3 inv_d, float tmin, float tmax) {
 
 Hit bvh_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   Hit best = Hit(tmax, OT_NO_PRIM, vec2(0.0f));
-  // Zero components become tiny ones of the same sign: no 0 * inf in the slab test. Tiny
-  // next to the largest component, whatever the direction's length (see trace_octree.glsl).
-  float tiny = max(1e-20f * max(abs(d.x), max(abs(d.y), abs(d.z))), 1e-30f);
-  vec3 dd = vec3(abs(d.x) < tiny ? (d.x < 0.0f ? -tiny : tiny) : d.x, abs(d.y) < tiny ? (d.y < 0.0f ? -tiny : tiny) : d.y,
+  // Zero components become tiny ones of the same sign (direction_floor, intersect.glsl):
+  // no 0 * inf in the slab test.
+  float tiny = direction_floor(d);
+  vec3 dd = vec3(abs(d.x) < tiny ? (d.x < 0.0f ? -tiny : tiny) : d.x,
+                 abs(d.y) < tiny ? (d.y < 0.0f ? -tiny : tiny) : d.y,
                  abs(d.z) < tiny ? (d.z < 0.0f ? -tiny : tiny) : d.z);
   vec3 inv_d = vec3(1.0f) / dd;
   uint stack_node[OT_BVH_STACK_WORDS];

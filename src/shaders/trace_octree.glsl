@@ -141,10 +141,8 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
   tmax = best.t;
   vec3 bmin = params.accel_min;
   vec3 bmax = params.accel_max;
-  // Mirror negative components; a zero (or -0) component becomes a tiny positive one, so
-  // no plane parameter is 0 * inf. It is tiny next to the largest component, whatever the
-  // direction's length: drifting 1e-20 of the distance travelled is far below the build's
-  // margin (and 1e-30 keeps it a normal float for directions shorter than 1e-10).
+  // Mirror negative components; a zero (or -0) component becomes a tiny positive one
+  // (direction_floor, intersect.glsl), so no plane parameter is 0 * inf.
   uint a = 0u;
   vec3 ro = o;
   vec3 rd = d;
@@ -163,7 +161,7 @@ Hit octree_traverse(vec3 o, vec3 d, float tmin, float tmax, bool any_hit) {
     rd.z = -d.z;
     a |= 1u;
   }
-  rd = max(rd, vec3(max(1e-20f * max3(rd), 1e-30f)));
+  rd = max(rd, vec3(direction_floor(rd)));
   const uint field = (1u << OT_OCTREE_BOX_BITS) - 1u;
   uint flip = ((a & 4u) != 0u ? field : 0u) | ((a & 2u) != 0u ? field << OT_OCTREE_BOX_BITS : 0u) |
               ((a & 1u) != 0u ? field << (2u * OT_OCTREE_BOX_BITS) : 0u);
