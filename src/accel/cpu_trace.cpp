@@ -20,6 +20,18 @@ Kernel bind(const GpuScene& scene, const Accel& accel) {
   return k;
 }
 
+// Runs `query` on the plain kernel, or with `work` on the counting one.
+template <class Plain, class Counting, class Query>
+auto run_kernel(Plain& plain, Counting& counting, RayWork* work, Query query) {
+  if (!work) return std::visit(query, plain);
+  return std::visit(
+      [&](auto& k) {
+        k.work = work;
+        return query(k);
+      },
+      counting);
+}
+
 }  // namespace
 
 CpuTracer::CpuTracer(const GpuScene& scene, const Accel& accel) : kind_(accel.kind) {
@@ -34,22 +46,6 @@ CpuTracer::CpuTracer(const GpuScene& scene, const Accel& accel) : kind_(accel.ki
     counting_ = bind<glsl::CountingBruteKernel>(scene, accel);
   }
 }
-
-namespace {
-
-// Runs `query` on the plain kernel, or with `work` on the counting one.
-template <class Plain, class Counting, class Query>
-auto run_kernel(Plain& plain, Counting& counting, RayWork* work, Query query) {
-  if (!work) return std::visit(query, plain);
-  return std::visit(
-      [&](auto& k) {
-        k.work = work;
-        return query(k);
-      },
-      counting);
-}
-
-}  // namespace
 
 gpu::HitRecord CpuTracer::closest(const gpu::RayQuery& r, RayWork* work) const {
   return run_kernel(kernel_, counting_, work, [&](auto& k) {
