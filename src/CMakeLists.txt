@@ -24,9 +24,9 @@ target_link_libraries(octrace_core
 
 # Shaders are files in src/shaders, embedded into the binary at build time.
 set(OCTRACE_SHADERS
-  prelude.glsl layout.h buffers.glsl rng.glsl sampling.glsl normals.glsl intersect.glsl accel.glsl
+  prelude.glsl layout.h buffers.glsl rng.glsl sampler.glsl sampling.glsl normals.glsl intersect.glsl accel.glsl
   leaf.glsl shift_stack.glsl trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
-  pathtrace.comp raycast.comp tonemap.glsl display_resolve.comp display.vert display.frag)
+  pathtrace.comp raycast.comp aov.comp tonemap.glsl display_resolve.comp display.vert display.frag)
 set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)
 list(TRANSFORM OCTRACE_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/ OUTPUT_VARIABLE shader_paths)
 list(JOIN OCTRACE_SHADERS "," shader_list)
@@ -47,10 +47,20 @@ add_library(octrace_gpu STATIC
   render/scene_buffers.cpp
   render/renderer.cpp
   render/render_job.cpp
+  render/sampler_kind.cpp
   render/raycaster.cpp
   ${shader_cpp}
 )
 target_link_libraries(octrace_gpu PUBLIC octrace_core PkgConfig::EPOXY)
+
+# The Blender script of `octrace bench --cycles`, embedded like the shaders.
+set(cycles_script_cpp ${CMAKE_CURRENT_BINARY_DIR}/cycles_scene_script.cpp)
+add_custom_command(
+  OUTPUT ${cycles_script_cpp}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/bench/cycles_scene.py -DOUTPUT=${cycles_script_cpp}
+          -DSYMBOL=cycles_scene_script -DNAMESPACE=ot::bench -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/cycles_scene.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding cycles_scene.py")
 
 # octrace_bench: `octrace bench` -- Table 6.2 of the thesis, ray casting beside Embree, the
 # scaling series, the octree sweep. Embree (libembree-dev) is an optional outside reference.
@@ -63,6 +73,10 @@ add_library(octrace_bench STATIC
   bench/plot.cpp
   bench/bench.cpp
   bench/sweep.cpp
+  bench/run_process.cpp
+  bench/image_metrics.cpp
+  bench/cycles_compare.cpp
+  ${cycles_script_cpp}
 )
 target_link_libraries(octrace_bench PUBLIC octrace_gpu)
 find_package(embree 3 QUIET)

@@ -17,6 +17,7 @@ target_compile_definitions(octrace_test_support PUBLIC
 add_executable(octrace_cpu_tests
   sampling_test.cpp
   rng_test.cpp
+  sampler_test.cpp
   bsdf_test.cpp
   intersect_test.cpp
   camera_test.cpp
@@ -116,7 +117,7 @@ endif()
 
 # octrace bench (src/bench): its arithmetic and reports on the CPU; `bench --quick` and the
 # quick octree sweep end to end on the GPU, checked for structure, not speed.
-add_executable(octrace_bench_tests bench_unit_test.cpp)
+add_executable(octrace_bench_tests bench_unit_test.cpp image_metrics_test.cpp)
 target_link_libraries(octrace_bench_tests PRIVATE octrace_bench octrace_test_support GTest::gtest_main)
 gtest_discover_tests(octrace_bench_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
 if(NOT OCTRACE_SANITIZE)

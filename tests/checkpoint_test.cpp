@@ -1,5 +1,6 @@
 // checkpoint.cpp: round trip, damage detection, merging by sample weight, merged
-// checkpoints that keep their seeds, version-01 files, and the scene hash.
+// checkpoints that keep their sample ranges, shards of one sequence joining, overlaps
+// refused, version-01 and -02 files, and the scene hash.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -15,13 +16,13 @@ namespace {
 
 std::filesystem::path temp(const char* name) { return std::filesystem::temp_directory_path() / name; }
 
-Checkpoint sample(std::uint32_t seed, std::uint32_t spp, float value) {
+Checkpoint sample(std::uint32_t seed, std::uint32_t spp, float value, std::uint32_t first = 0) {
   Checkpoint c;
   c.width = 4;
   c.height = 3;
   c.spp = spp;
   c.max_depth = 5;
-  c.seeds = {seed};
+  c.ranges = {{seed, 0u, first, spp}};
   c.scene_hash = hash_text("scene");
   c.rays = 100 * spp;
   c.rays_hit = 90 * spp;
@@ -36,7 +37,7 @@ TEST(Checkpoint, RoundTrip) {
   Checkpoint back = read_checkpoint(temp("octrace-test.ckpt"));
   EXPECT_EQ(back.width, 4u);
   EXPECT_EQ(back.spp, 10u);
-  EXPECT_EQ(back.seeds, std::vector<std::uint32_t>{3u});
+  EXPECT_EQ(back.ranges, c.ranges);
   EXPECT_EQ(back.scene_hash, c.scene_hash);
   EXPECT_EQ(back.rays, 1000u);
   EXPECT_EQ(back.accum, c.accum);
@@ -80,46 +81,95 @@ TEST(Checkpoint, MergeRefusesMismatches) {
   }
 }
 
-TEST(Checkpoint, MergedCheckpointKeepsEverySeed) {
+TEST(Checkpoint, MergedCheckpointKeepsEveryRange) {
   // a + b merged, written and read back, refuses b again (its samples would count twice)
   // and takes c.
   auto file = temp("octrace-merged.ckpt");
   Checkpoint a = sample(1, 2, 1.0f), b = sample(2, 3, 1.0f), c = sample(3, 4, 1.0f);
   write_checkpoint(file, merge_checkpoints({a, b}, {"a", "b"}));
   Checkpoint ab = read_checkpoint(file);
-  EXPECT_EQ(ab.seeds, (std::vector<std::uint32_t>{1u, 2u}));
+  EXPECT_EQ(ab.ranges, (std::vector<SampleRange>{{1u, 0u, 0u, 2u}, {2u, 0u, 0u, 3u}}));
   EXPECT_EQ(ab.spp, 5u);
   try {
     merge_checkpoints({ab, b}, {"ab", "b"});
     ADD_FAILURE() << "a seed merged twice";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("b: repeats seed 2 of ab"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("b: repeats samples 0..2 of seed 2 (sobol) of ab"), std::string::npos)
+        << e.what();
   }
   Checkpoint abc = merge_checkpoints({ab, c}, {"ab", "c"});
-  EXPECT_EQ(abc.seeds, (std::vector<std::uint32_t>{1u, 2u, 3u}));
+  EXPECT_EQ(abc.ranges.size(), 3u);
   EXPECT_EQ(abc.spp, 9u);
 }
 
-TEST(Checkpoint, ReadsVersionOne) {
-  // Version 01 (one seed, no seed list): header, accumulation, FNV-1a over both.
-  Checkpoint c = sample(7, 2, 0.5f);
+TEST(Checkpoint, ShardsOfOneSequenceJoinIntoOneRange) {
+  Checkpoint a = sample(1, 10, 1.0f, 0), b = sample(1, 30, 2.0f, 10), c = sample(1, 4, 2.0f, 40);
+  Checkpoint m = merge_checkpoints({c, a, b}, {"c", "a", "b"});
+  EXPECT_EQ(m.ranges, (std::vector<SampleRange>{{1u, 0u, 0u, 44u}}));
+  EXPECT_EQ(m.spp, 44u);
+  // A gap stays two ranges; another sampler or seed at the same indices is other samples.
+  Checkpoint gap = merge_checkpoints({a, c}, {"a", "c"});
+  EXPECT_EQ(gap.ranges, (std::vector<SampleRange>{{1u, 0u, 0u, 10u}, {1u, 0u, 40u, 4u}}));
+  Checkpoint other = sample(1, 10, 1.0f, 0);
+  other.ranges[0].sampler = 1u;
+  EXPECT_EQ(merge_checkpoints({a, other, sample(2, 10, 1.0f)}, {"a", "o", "s"}).ranges.size(), 3u);
+}
+
+TEST(Checkpoint, OverlappingRangesAreRefused) {
+  Checkpoint a = sample(1, 10, 1.0f, 0), b = sample(1, 10, 1.0f, 5), c = sample(1, 1, 1.0f, 9);
+  for (const Checkpoint& bad : {b, c}) {
+    try {
+      merge_checkpoints({a, sample(3, 2, 1.0f), bad}, {"a", "s", "bad"});
+      ADD_FAILURE() << "overlap merged";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad: repeats samples"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("of seed 1 (sobol) of a"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(merge_checkpoints({a, sample(1, 3, 1.0f, 10)}, {"a", "next"}));
+}
+
+// A checkpoint of an earlier version, written byte by byte: header, more seeds (02),
+// accumulation, FNV-1a over all of it.
+std::filesystem::path legacy_file(const char* magic, const Checkpoint& c, std::uint32_t seed,
+                                  const std::vector<std::uint32_t>& more_seeds) {
   std::string bytes(8 + 6 * 4 + 4 * 8 + 8, '\0');
-  std::memcpy(bytes.data(), "OTCKPT01", 8);
-  const std::uint32_t words[6] = {c.width, c.height, c.spp, c.max_depth, 7u, 0u};
+  std::memcpy(bytes.data(), magic, 8);
+  const std::uint32_t count = static_cast<std::uint32_t>(more_seeds.size()) + 1u;
+  const std::uint32_t words[6] = {c.width, c.height, c.spp, c.max_depth, seed, magic[7] == '2' ? count : 0u};
   const std::uint64_t longs[4] = {c.scene_hash, c.rays, c.rays_hit, c.bad_samples};
   std::memcpy(bytes.data() + 8, words, sizeof(words));
   std::memcpy(bytes.data() + 32, longs, sizeof(longs));
   std::memcpy(bytes.data() + 64, &c.seconds, sizeof(c.seconds));
+  bytes.append(reinterpret_cast<const char*>(more_seeds.data()), more_seeds.size() * sizeof(std::uint32_t));
   bytes.append(reinterpret_cast<const char*>(c.accum.data()), c.accum.size() * sizeof(vec4));
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char ch : bytes) h = (h ^ ch) * 1099511628211ull;
   bytes.append(reinterpret_cast<const char*>(&h), sizeof(h));
-  auto file = temp("octrace-v1.ckpt");
+  auto file = temp(magic[7] == '2' ? "octrace-v2.ckpt" : "octrace-v1.ckpt");
   std::ofstream(file, std::ios::binary) << bytes;
-  Checkpoint back = read_checkpoint(file);
-  EXPECT_EQ(back.seeds, std::vector<std::uint32_t>{7u});
+  return file;
+}
+
+TEST(Checkpoint, ReadsVersionOne) {
+  Checkpoint c = sample(7, 2, 0.5f);
+  Checkpoint back = read_checkpoint(legacy_file("OTCKPT01", c, 7u, {}));
+  // Before samplers: the independent sampler, from sample 0.
+  EXPECT_EQ(back.ranges, (std::vector<SampleRange>{{7u, 1u, 0u, 2u}}));
   EXPECT_EQ(back.spp, 2u);
   EXPECT_EQ(back.accum, c.accum);
+}
+
+TEST(Checkpoint, ReadsVersionTwoMergesAsOpenRanges) {
+  Checkpoint c = sample(7, 6, 0.5f);
+  Checkpoint back = read_checkpoint(legacy_file("OTCKPT02", c, 7u, {8u}));
+  ASSERT_EQ(back.ranges.size(), 2u);
+  EXPECT_EQ(back.ranges[1].seed, 8u);
+  EXPECT_EQ(back.ranges[1].count, SampleRange::kOpenCount);
+  Checkpoint again = sample(8, 1, 0.5f, 1000);
+  again.ranges[0].sampler = 1u;
+  EXPECT_THROW(merge_checkpoints({back, again}, {"old", "again"}), Error);
+  EXPECT_NO_THROW(merge_checkpoints({back, sample(8, 1, 0.5f)}, {"old", "sobol"}));
 }
 
 TEST(Checkpoint, SceneHashCoversTheMeshes) {

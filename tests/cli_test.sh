@@ -154,14 +154,37 @@ grep -q "\"spp\": $((done_spp + 2))" "$T/res.json" || fail "resumed render did n
 "$O" render "$S" --seed 1 --out "$T/m1.pfm" "${small[@]}" && "$O" render "$S" --seed 2 --out "$T/m2.pfm" "${small[@]}" || fail "seed renders"
 "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/merged.png" 2> /dev/null || fail "merge"
 [ -s "$T/merged.png" ] || fail "merge wrote nothing"
-expect_error "merge of the same seed" "repeats seed" "$O" merge "$T/m1.pfm.ckpt" "$T/m1.pfm.ckpt" --out "$T/x.png"
+expect_error "merge of the same seed" "repeats samples 0..1 of seed 1 (sobol) of" "$O" merge "$T/m1.pfm.ckpt" "$T/m1.pfm.ckpt" --out "$T/x.png"
 "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/m12.png" --checkpoint "$T/m12.ckpt" 2> /dev/null || fail "merge to a checkpoint"
-expect_error "merge of a merged seed again" "repeats seed 2 of" "$O" merge "$T/m12.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png"
+expect_error "merge of a merged seed again" "repeats samples 0..1 of seed 2 (sobol) of" "$O" merge "$T/m12.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png"
 expect_error "merge over one of its inputs" "(--checkpoint) is also an input checkpoint" \
   "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png" --checkpoint "$T/m1.pfm.ckpt"
 expect_error "merge into a missing folder" "its folder does not exist" \
   "$O" merge "$T/m1.pfm.ckpt" "$T/m2.pfm.ckpt" --out "$T/x.png" --checkpoint "$T/nowhere/x.ckpt"
 [ ! -e "$T/x.png" ] || fail "a refused merge wrote its image"
+
+# Shards of one sequence (--first-sample) merge into the single render, up to float rounding;
+# overlapping shards are refused; the independent sampler is there for comparison.
+"$O" render "$S" --first-sample 0 --out "$T/sh0.pfm" "${small[@]}" && "$O" render "$S" --first-sample 2 --out "$T/sh1.pfm" "${small[@]}" \
+  && "$O" render "$S" --spp 4 --out "$T/sh.pfm" --width 32 --height 24 -q || fail "shard renders"
+"$O" merge "$T/sh1.pfm.ckpt" "$T/sh0.pfm.ckpt" --out "$T/shm.pfm" 2> /dev/null || fail "merge of shards"
+python3 - "$T/sh.pfm" "$T/shm.pfm" <<'PY' || fail "merged shards differ from the single render"
+import struct, sys
+def pfm(p):
+    d = open(p, "rb").read().split(b"\n", 3)
+    return struct.unpack("<%df" % (len(d[3]) // 4), d[3])
+a, b = pfm(sys.argv[1]), pfm(sys.argv[2])
+bad = sum(1 for x, y in zip(a, b) if abs(x - y) > 1e-5 * max(1e-3, abs(x)))
+sys.exit(1 if bad or len(a) != len(b) else 0)
+PY
+"$O" render "$S" --first-sample 1 --out "$T/sh2.pfm" "${small[@]}" || fail "shard render"
+expect_error "merge of overlapping shards" "repeats samples 1..2 of seed 0 (sobol) of" "$O" merge "$T/sh0.pfm.ckpt" "$T/sh2.pfm.ckpt" --out "$T/x.png"
+"$O" render "$S" --sampler independent --out "$T/ind.pfm" "${small[@]}" || fail "independent sampler"
+"$O" merge "$T/sh0.pfm.ckpt" "$T/ind.pfm.ckpt" --out "$T/mixed.pfm" 2> /dev/null || fail "merge of two samplers' samples"
+expect_error "an unknown sampler" "--sampler: unknown sampler \"halton\"" "$O" render "$S" --sampler halton --out "$T/x.png" "${small[@]}"
+expect_error "a shard past the last sample index" "--first-sample: 4294967295 + 2 spp" "$O" render "$S" --first-sample 4294967295 --out "$T/x.png" "${small[@]}"
+expect_error "resuming a shard at another start" "starts at sample 2, not at --first-sample 0" \
+  "$O" render "$S" --resume "$T/sh1.pfm.ckpt" --out "$T/x.png" --width 32 --height 24 --spp 4 -q
 
 # Outputs that are no regular files, and shader dumps that cannot be written.
 mkfifo "$T/fifo"

@@ -10,9 +10,10 @@ gpu::HeadlessContext& gl() {
   return *context;
 }
 
-Image render(Scene& scene, AccelKind accel, int spp, RenderCounters* counters) {
+Image render(Scene& scene, AccelKind accel, int spp, RenderCounters* counters, SamplerKind sampler) {
   RendererOptions options;
   options.accel = accel;
+  options.sampler = sampler;
   options.tile = 32;
   Renderer r(gl().info(), scene, options);
   for (int i = 0; i < spp; ++i) r.render_pass();

@@ -7,8 +7,9 @@ namespace ot::test {
 
 gpu::HeadlessContext& gl();
 
-// Renders `spp` passes of scene with the accelerator; returns the mean image.
-Image render(Scene& scene, AccelKind accel, int spp, RenderCounters* counters = nullptr);
+// Renders `spp` passes of scene with the accelerator and sampler; returns the mean image.
+Image render(Scene& scene, AccelKind accel, int spp, RenderCounters* counters = nullptr,
+             SamplerKind sampler = SamplerKind::Sobol);
 
 struct Stats {
   double mean = 0.0;

@@ -1,6 +1,8 @@
 // render_job.cpp: a stopped render writes its image and checkpoint (one stopped before
 // its first sample writes nothing), a resumed render equals an uninterrupted one bit for
-// bit, renders with different seeds merge into the image of all their samples, the
+// bit (also a shard that starts past sample 0), shards of disjoint sample ranges merge into
+// the single render of all of them, renders with different seeds merge into the image of
+// all their samples, AOV layers hold a known plane's albedo, normal and depth, the
 // statistics file holds every field, and outputs that cannot be written or that clash are
 // refused before rendering.
 #include <gtest/gtest.h>
@@ -82,6 +84,101 @@ TEST(RenderJob, MergedSeedsAreTheImageOfAllSamples) {
   }
 }
 
+// Sample indices 0..2 and 3..7 of one sequence, rendered apart and merged, are the render
+// of 0..7 up to the order of the float additions; the merge is one range again.
+TEST(RenderJob, ShardsOfOneSequenceMergeIntoTheSingleRender) {
+  std::atomic<bool> never{false};
+  run_render_job(small_job("all.pfm", 8), never, nullptr);
+  RenderJob lo = small_job("lo.pfm", 3), hi = small_job("hi.pfm", 5);
+  hi.first_sample = 3;
+  run_render_job(lo, never, nullptr);
+  run_render_job(hi, never, nullptr);
+  Checkpoint all = read_checkpoint(temp("all.pfm.ckpt"));
+  Checkpoint m =
+      merge_checkpoints({read_checkpoint(temp("hi.pfm.ckpt")), read_checkpoint(temp("lo.pfm.ckpt"))}, {"hi", "lo"});
+  EXPECT_EQ(m.ranges, all.ranges);
+  EXPECT_EQ(m.spp, 8u);
+  EXPECT_EQ(m.rays, all.rays);
+  Image a = all.image(), b = m.image();
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(b.pixels[i][c], a.pixels[i][c], 1e-5f * std::max(1e-3f, a.pixels[i][c]));
+  }
+  // The shards are different samples: the image of 3..7 is not that of 0..4.
+  RenderJob first5 = small_job("first5.pfm", 5);
+  run_render_job(first5, never, nullptr);
+  EXPECT_NE(read_checkpoint(temp("first5.pfm.ckpt")).accum, read_checkpoint(temp("hi.pfm.ckpt")).accum);
+  // Overlapping shards are refused.
+  RenderJob mid = small_job("mid.pfm", 2);
+  mid.first_sample = 2;
+  run_render_job(mid, never, nullptr);
+  EXPECT_THROW(
+      merge_checkpoints({read_checkpoint(temp("lo.pfm.ckpt")), read_checkpoint(temp("mid.pfm.ckpt"))}, {"lo", "mid"}),
+      Error);
+}
+
+TEST(RenderJob, AShardResumesBitForBitAndOnlyAsItself) {
+  std::atomic<bool> never{false}, stop{false};
+  RenderJob whole = small_job("shard-whole.pfm", 5);
+  whole.first_sample = 100;
+  run_render_job(whole, never, nullptr);
+  RenderJob part = whole;
+  part.out = temp("shard-part.pfm");
+  run_render_job(part, stop, [&](int done, int, double, std::uint64_t) { stop = done >= 2; });
+  RenderJob resume = whole;
+  resume.out = temp("shard-resumed.pfm");
+  resume.resume = temp("shard-part.pfm.ckpt");
+  run_render_job(resume, never, nullptr);
+  EXPECT_EQ(read_checkpoint(temp("shard-whole.pfm.ckpt")).accum, read_checkpoint(temp("shard-resumed.pfm.ckpt")).accum);
+  RenderJob other_first = resume, other_sampler = resume;
+  other_first.first_sample = 0;
+  other_sampler.sampler = SamplerKind::Independent;
+  EXPECT_THROW(run_render_job(other_first, never, nullptr), Error);
+  EXPECT_THROW(run_render_job(other_sampler, never, nullptr), Error);
+}
+
+// A plane of known albedo at distance 2 straight ahead fills the view, a sphere of another
+// albedo sits in the middle: the AOVs are exact in the plane's pixels and the sphere's.
+TEST(RenderJob, AovLayersHoldTheFirstHitsAlbedoNormalAndDepth) {
+  const std::filesystem::path scene = temp("aov-scene.json");
+  std::ofstream(scene) << R"({"camera": {"position": [0, 0, 2], "look_at": [0, 0, 0], "fov_y": 30},
+    "render": {"width": 24, "height": 16, "max_depth": 1},
+    "background": [1, 1, 1],
+    "materials": {"plane": {"albedo": [0.2, 0.4, 0.6]}, "ball": {"type": "mirror", "albedo": [0.9, 0.5, 0.1]}},
+    "objects": [{"type": "quad", "origin": [-5, -5, 0], "edge_u": [10, 0, 0], "edge_v": [0, 10, 0], "material": "plane"},
+                {"type": "sphere", "center": [0, 0, 0.5], "radius": 0.1, "material": "ball"}]})";
+  std::atomic<bool> never{false};
+  RenderJob job = small_job("aov.exr", 2);
+  job.scene = scene;
+  job.width = 24;
+  job.height = 16;
+  job.aovs = {Aov::Albedo, Aov::Normal, Aov::Depth};
+  run_render_job(job, never, nullptr);
+  const Image albedo = read_exr(job.out, "albedo", "RGB"), normal = read_exr(job.out, "normal", "XYZ"),
+              depth = read_exr(job.out, "depth", "Z");
+  EXPECT_EQ(read_exr(job.out).pixels, read_checkpoint(temp("aov.exr.ckpt")).image().pixels);
+  for (vec3 a : {albedo.at(0, 0), albedo.at(23, 15), albedo.at(2, 14)}) {
+    EXPECT_NEAR(a.x, 0.2f, 1e-6f);
+    EXPECT_NEAR(a.y, 0.4f, 1e-6f);
+    EXPECT_NEAR(a.z, 0.6f, 1e-6f);
+  }
+  EXPECT_NEAR(albedo.at(12, 8).x, 0.9f, 1e-6f);  // the ball fills the central pixels
+  EXPECT_NEAR(albedo.at(12, 8).z, 0.1f, 1e-6f);
+  EXPECT_NEAR(normal.at(0, 0).z, 1.0f, 1e-6f);
+  EXPECT_NEAR(normal.at(0, 0).x, 0.0f, 1e-6f);
+  EXPECT_NEAR(depth.at(0, 0).x, 2.0f, 1e-5f);  // along the view axis: the same in every plane pixel
+  EXPECT_NEAR(depth.at(23, 0).x, 2.0f, 1e-5f);
+  EXPECT_LT(depth.at(12, 8).x, 1.5f);  // the ball is nearer
+  EXPECT_EQ(depth.at(12, 8).y, 0.0f);  // depth keeps one channel
+
+  // Beside a PFM: NAME.albedo.pfm and so on, the same values.
+  RenderJob pfm = job;
+  pfm.out = temp("aov.pfm");
+  run_render_job(pfm, never, nullptr);
+  EXPECT_EQ(read_pfm(temp("aov.albedo.pfm")).pixels, albedo.pixels);
+  EXPECT_EQ(read_pfm(temp("aov.normal.pfm")).pixels, normal.pixels);
+  EXPECT_EQ(read_pfm(temp("aov.depth.pfm")).at(3, 3).x, depth.at(3, 3).x);
+}
+
 TEST(RenderJob, StatisticsFileHasEveryField) {
   std::atomic<bool> never{false};
   RenderJob job = small_job("stats.png", 2);
@@ -89,11 +186,13 @@ TEST(RenderJob, StatisticsFileHasEveryField) {
   job.accel = AccelKind::Bvh;
   run_render_job(job, never, nullptr);
   nlohmann::json j = nlohmann::json::parse(std::ifstream(temp("stats.json")));
-  for (const char* key : {"seconds", "setup_seconds", "spp", "width", "height", "rays", "rays_hit", "rays_per_second",
-                          "accel", "triangles", "spheres", "build_seconds", "gpu_bytes", "renderer", "bad_samples"}) {
+  for (const char* key :
+       {"seconds", "setup_seconds", "spp", "width", "height", "rays", "rays_hit", "rays_per_second", "accel",
+        "triangles", "spheres", "build_seconds", "gpu_bytes", "renderer", "bad_samples", "sampler", "first_sample"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["accel"], "bvh");
+  EXPECT_EQ(j["sampler"], "sobol");
   EXPECT_EQ(j["spp"], 2);
   EXPECT_EQ(j["triangles"], 348);
   EXPECT_GT(j["rays_hit"].get<double>(), 0.0);
@@ -125,7 +224,7 @@ TEST(RenderJob, ResumeRefusesAMergedCheckpoint) {
     run_render_job(resume, never, nullptr);
     ADD_FAILURE() << "resumed a merge";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("holds the samples of 2 seeds"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("holds 2 sample ranges"), std::string::npos) << e.what();
   }
 }
 

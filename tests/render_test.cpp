@@ -2,7 +2,7 @@
 // furnaces whose radiance is exact, direct light from sphere and polygon lights against
 // their analytic irradiance, a light seen in a mirror, a smooth mesh against the sphere it
 // approximates, error falling as 1/sqrt(spp), determinism, accelerators agreeing, and the
-// ray counters and NaN guard.
+// ray counters and NaN guard; the analytic answers under each sampler.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -48,7 +48,16 @@ void expect_converges(const test::Stats& s, double exact, const char* what) {
       << what << ": mean " << s.mean << " +- " << s.standard_error << ", exact " << exact;
 }
 
-TEST(Render, ClosedEmittingBoxConvergesToLeOverOneMinusRho) {
+// The analytic tests run under each sampler: both must be unbiased.
+class RenderWithEachSampler : public ::testing::TestWithParam<SamplerKind> {
+protected:
+  Image render(Scene& scene, AccelKind accel, int spp) { return test::render(scene, accel, spp, nullptr, GetParam()); }
+};
+INSTANTIATE_TEST_SUITE_P(Samplers, RenderWithEachSampler,
+                         ::testing::Values(SamplerKind::Sobol, SamplerKind::Independent),
+                         [](const auto& p) { return std::string(sampler_name(p.param)); });
+
+TEST_P(RenderWithEachSampler, ClosedEmittingBoxConvergesToLeOverOneMinusRho) {
   for (auto [albedo, depth] : {std::pair{0.5, 8}, std::pair{0.8, 40}}) {
     Scene s = furnace_box(albedo, 1.0, depth, 32);
     Image img = render(s, AccelKind::Octree, 64);
@@ -58,7 +67,7 @@ TEST(Render, ClosedEmittingBoxConvergesToLeOverOneMinusRho) {
   }
 }
 
-TEST(Render, DepthZeroSeesOnlyEmission) {
+TEST_P(RenderWithEachSampler, DepthZeroSeesOnlyEmission) {
   Scene s = furnace_box(0.9, 2.5, 0, 16);
   Image img = render(s, AccelKind::Bvh, 2);
   for (const vec3& p : img.pixels) EXPECT_EQ(p, vec3(2.5f));
@@ -75,7 +84,7 @@ Scene furnace_sphere(const char* material, int max_depth) {
                                            material, max_depth));
 }
 
-TEST(Render, ConvexObjectsUnderUniformSky) {
+TEST_P(RenderWithEachSampler, ConvexObjectsUnderUniformSky) {
   // A convex diffuse or mirror object sees only the sky: exactly albedo x sky.
   Scene d = furnace_sphere("diffuse", 3);
   Image img = render(d, AccelKind::Octree, 4);
@@ -85,7 +94,7 @@ TEST(Render, ConvexObjectsUnderUniformSky) {
   EXPECT_NEAR(region_stats(render(m, AccelKind::Bvh, 4), 12, 12, 20, 20).mean, 0.7, 1e-5);
 }
 
-TEST(Render, GlassConservesEnergyUnderUniformSky) {
+TEST_P(RenderWithEachSampler, GlassConservesEnergyUnderUniformSky) {
   // Clear glass neither adds nor removes light: the sky seen through it is the sky.
   Scene g = furnace_sphere("glass", 64);
   Image img = render(g, AccelKind::Octree, 128);
@@ -104,7 +113,7 @@ Scene plane_with_light(const std::string& light, vec3 target, int size, int spp_
                                            target.x, target.y, target.z, size, spp_seed, light));
 }
 
-TEST(Render, SphereLightMatchesAnalyticIrradiance) {
+TEST_P(RenderWithEachSampler, SphereLightMatchesAnalyticIrradiance) {
   // E = pi Le sin^2(alpha) straight below a sphere: L = rho Le (r / h)^2.
   Scene s = plane_with_light(R"({"type": "sphere", "center": [0, 1.2, 0], "radius": 0.25, "material": "lamp"})",
                              vec3(0.0f), 8, 1);
@@ -122,7 +131,7 @@ double polygon_irradiance(glm::dvec3 p, glm::dvec3 n, const std::vector<glm::dve
   return 0.5 * le * std::abs(sum);
 }
 
-TEST(Render, TriangleAndQuadLightsMatchLambertsFormula) {
+TEST_P(RenderWithEachSampler, TriangleAndQuadLightsMatchLambertsFormula) {
   const glm::dvec3 target(0.15, 0.0, 0.05);
   const std::vector<glm::dvec3> tri{{-0.3, 1.0, -0.2}, {0.1, 1.0, 0.5}, {0.4, 1.0, -0.3}};  // faces down
   const std::string tri_light = R"({"type": "mesh", "file": "../tests/data/light_triangle.obj", "material": "lamp"})";
@@ -138,7 +147,7 @@ TEST(Render, TriangleAndQuadLightsMatchLambertsFormula) {
   expect_converges(region_stats(render(q, AccelKind::Octree, 512), 0, 0, 8, 8), exact_q, "quad light");
 }
 
-TEST(Render, LightsEmitFromTheirFrontOnly) {
+TEST_P(RenderWithEachSampler, LightsEmitFromTheirFrontOnly) {
   // The same quad turned up (edges swapped): the floor below gets nothing.
   Scene q = plane_with_light(
       R"({"type": "quad", "origin": [-0.2, 0.8, -0.3], "edge_u": [0, 0, 0.6], "edge_v": [0.5, 0, 0], "material": "lamp"})",
@@ -146,7 +155,7 @@ TEST(Render, LightsEmitFromTheirFrontOnly) {
   EXPECT_EQ(region_stats(render(q, AccelKind::Octree, 16), 0, 0, 4, 4).mean, 0.0);
 }
 
-TEST(Render, AMirrorShowsALightAtFullWeight) {
+TEST_P(RenderWithEachSampler, AMirrorShowsALightAtFullWeight) {
   // A light seen in a mirror floor. A mirror takes no light samples, so the path through it
   // is the only one to find the light and counts in full (no MIS weight): albedo x Le.
   Scene s = test::scene_from_json(R"({
@@ -233,7 +242,7 @@ TEST(Render, InterpolatedNormalsShadeAMeshLikeTheSphereItApproximates) {
   }
 }
 
-TEST(Render, ErrorFallsAsOneOverSqrtSpp) {
+TEST_P(RenderWithEachSampler, ErrorFallsAsOneOverSqrtSppOrFaster) {
   const double exact = furnace_answer(0.5, 1.0, 6);
   auto rmse = [&](int spp, std::uint32_t seed) {
     Scene s = furnace_box(0.5, 1.0, 6, 48, seed);
@@ -242,12 +251,18 @@ TEST(Render, ErrorFallsAsOneOverSqrtSpp) {
     for (const vec3& p : img.pixels) sum += (static_cast<double>(p.x) - exact) * (static_cast<double>(p.x) - exact);
     return std::sqrt(sum / img.pixels.size());
   };
+  // Independent samples: 16x the samples quarter the error. Stratified (0,2)-nets do
+  // better on this smooth integrand (6.0x on llvmpipe).
   double ratio = rmse(4, 1) / rmse(64, 2);
-  EXPECT_GT(ratio, 3.4) << "16x the samples should quarter the error";
-  EXPECT_LT(ratio, 4.7) << "16x the samples should quarter the error";
+  EXPECT_GT(ratio, 3.4) << "16x the samples should at least quarter the error";
+  if (GetParam() == SamplerKind::Independent) {
+    EXPECT_LT(ratio, 4.7) << "16x the samples should quarter the error";
+  } else {
+    EXPECT_GT(ratio, 4.7) << "the nets should beat 1/sqrt(spp)";
+  }
 }
 
-TEST(Render, SameSeedSameImageBitForBit) {
+TEST_P(RenderWithEachSampler, SameSeedSameImageBitForBit) {
   Scene a = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
   a.render.width = a.render.height = 24;
   Image first = render(a, AccelKind::Octree, 3), second = render(a, AccelKind::Octree, 3);

@@ -11,5 +11,5 @@ while read -r file; do
   "$GLSLANG" -S "${file##*.}" "$file" > "$dir/log" 2>&1 || { echo "glslangValidator rejected $(basename "$file"):"; cat "$dir/log"; exit 1; }
   count=$((count + 1))
 done < "$dir/list"
-[ "$count" -eq 21 ] || { echo "expected 21 program variants, got $count"; exit 1; }
+[ "$count" -eq 31 ] || { echo "expected 31 program variants, got $count"; exit 1; }
 echo "glslangValidator accepted all $count program variants"

@@ -14,8 +14,9 @@ std::vector<gpu::RayQuery> make_primary_rays(const Scene& scene, const GpuScene&
   rays.reserve(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      std::uint32_t state = k.rng_init(seed, static_cast<std::uint32_t>(y * width + x), 0u);
-      vec3 d = k.camera_direction(vec2(static_cast<float>(x), static_cast<float>(y)) + k.rng_next2(state));
+      glsl::Functions::Sampler smp = k.sampler_start(seed, static_cast<std::uint32_t>(y * width + x), 0u);
+      vec2 jitter = k.sampler_2d(smp, OT_DIM_PIXEL);
+      vec3 d = k.camera_direction(vec2(static_cast<float>(x), static_cast<float>(y)) + jitter);
       rays.push_back({k.camera_origin(d), 0.0f, d, kInf});
     }
   }

@@ -1,6 +1,7 @@
 // Fixed, seeded sets of rays for measuring traversal alone and for the equivalence tests:
-// camera rays through every pixel (jittered), and rays leaving random surface points
-// (uniform by area) in cosine-distributed directions about the normal, on a random side.
+// camera rays through every pixel (jittered as the path tracer's first sample is), and
+// rays leaving random surface points (uniform by area) in cosine-distributed directions
+// about the normal, on a random side.
 #pragma once
 #include <cstdint>
 #include <vector>

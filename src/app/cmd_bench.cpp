@@ -4,9 +4,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -17,6 +19,7 @@
 #include "app/progress.h"
 #include "app/stop_signal.h"
 #include "bench/bench.h"
+#include "bench/cycles_compare.h"
 #include "bench/plot.h"
 #include "bench/report.h"
 #include "core/error.h"
@@ -25,7 +28,10 @@ namespace ot::app {
 namespace {
 
 struct BenchFlags {
-  bool quick = false, sweep = false;
+  bool quick = false, sweep = false, cycles = false;
+  std::vector<int> cycles_spp;
+  int reference_spp = 0, threads = 0;
+  std::string sampler = "sobol";
   int spp = 0;
   std::string size;
   std::vector<std::string> scenes, accels;
@@ -168,6 +174,41 @@ int run_sweep_command(const CLI::App& c, const BenchFlags& f) {
   return stop.load() ? 130 : 0;
 }
 
+int run_cycles_command(const CLI::App& c, const BenchFlags& f) {
+  for (const char* n : {"--accels", "--no-scaling", "--no-raycast", "--no-embree", "--no-cpu-raycast", "--budget",
+                        "--scaling-budget", "--spp", "--rounds", "--repeat", "--diffuse-rays"}) {
+    if (c.count(n) > 0) throw Error(fmt::format("{} does not apply to --cycles", n));
+  }
+  bench::CyclesOptions o;
+  if (f.quick) {
+    o.scenes = {"bunny"};
+    o.width = o.height = 64;
+    o.spps = {4, 16};
+    o.reference_spp = 64;
+  }
+  if (!f.scenes.empty()) o.scenes = f.scenes;
+  if (!f.size.empty()) parse_size(f.size, o.width, o.height);
+  if (!f.cycles_spp.empty()) o.spps = f.cycles_spp;
+  if (f.reference_spp > 0) o.reference_spp = f.reference_spp;
+  o.max_depth = f.max_depth;
+  o.threads = f.threads;
+  o.sampler = parse_sampler(f.sampler);
+  o.out = f.out;
+  o.scene_dir = f.scene_dir;
+  if (const char* b = std::getenv("OCTRACE_BLENDER"); b && *b) o.blender = b;
+  o.command = command_line();
+  o.version = OCTRACE_VERSION;
+  const std::atomic<bool>& stop = install_stop_handlers();
+  bench::CyclesResults r = bench::run_cycles_compare(o, stop, [&](const std::string& what) {
+    if (!f.quiet) std::fprintf(stderr, "bench --cycles: %s\n", what.c_str());
+  });
+  if (!f.quiet) std::printf("%s", bench::cycles_markdown(r).c_str());
+  std::fprintf(stderr, "bench: wrote %s/cycles.{md,json}\n", o.out.string().c_str());
+  const bool none = std::none_of(r.scenes.begin(), r.scenes.end(), [](const auto& s) { return s.error.empty(); });
+  if (none && !stop.load()) throw Error("bench --cycles", "no scene could be compared (see cycles.md)");
+  return stop.load() ? 130 : 0;
+}
+
 }  // namespace
 
 std::function<int()> add_bench_command(CLI::App& c) {
@@ -208,12 +249,26 @@ std::function<int()> add_bench_command(CLI::App& c) {
        "--rounds", f->rounds,
        "Times the table (or the sweep's grid) is measured; each run keeps its fastest (default: 1, the sweep 2)")
       ->check(CLI::Range(1, 100));
+  c.add_flag("--cycles", f->cycles,
+             "Compare octrace with Blender Cycles instead (needs blender; --scenes, --size, --quick apply)");
+  c.add_option("--cycles-spp", f->cycles_spp, "--cycles: samples per pixel compared (default 64,256)")
+      ->delimiter(',')
+      ->check(CLI::Range(2, 1 << 20));
+  c.add_option("--reference-spp", f->reference_spp, "--cycles: samples of each reference image (default 2048)")
+      ->check(CLI::Range(1, 1 << 20));
+  c.add_option("--cycles-threads", f->threads, "--cycles: Cycles' CPU threads (default: every core)")
+      ->check(CLI::Range(1, 1024));
+  c.add_option("--sampler", f->sampler, "--cycles: octrace's sampler, sobol or independent")->capture_default_str();
   c.add_flag("--quiet,-q", f->quiet, "No progress and no table on the terminal");
   add_accel_flags(c, f->accel_flags);
   return [f, &c] {
     // CLI::Range lets NaN through.
     if (std::isnan(f->budget)) throw Error("--budget", "must be a number of seconds");
     if (std::isnan(f->scaling_budget)) throw Error("--scaling-budget", "must be a number of seconds");
+    if (f->cycles) return run_cycles_command(c, *f);
+    for (const char* n : {"--cycles-spp", "--reference-spp", "--cycles-threads", "--sampler"}) {
+      if (c.count(n) > 0) throw Error(fmt::format("{} needs --cycles", n));
+    }
     if (f->sweep) {
       reject_with_sweep(c, {"--octree-leaf", "--octree-depth", "--bvh-leaf"});
       return run_sweep_command(c, *f);

@@ -1,5 +1,6 @@
 // octrace merge A.ckpt B.ckpt ... --out FILE: combines checkpoints of one scene rendered
-// with different seeds (on one machine or many) into the image of all their samples.
+// with different seeds or disjoint sample ranges (--first-sample), on one machine or many,
+// into the image of all their samples.
 #include <fmt/format.h>
 
 #include <cmath>

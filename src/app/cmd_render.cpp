@@ -1,6 +1,7 @@
 // octrace render SCENE.json: headless rendering (see render/render_job.h).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 
 #include "app/commands.h"
@@ -15,7 +16,8 @@ namespace {
 
 struct RenderFlags {
   RenderJob job;
-  std::string accel = "octree", tonemap = "clamp";
+  std::string accel = "octree", tonemap = "clamp", sampler = "sobol";
+  std::vector<std::string> aovs;
   int spp = 0, width = 0, height = 0, max_depth = -1;
   long long seed = -1;
   bool quiet = false;
@@ -34,12 +36,20 @@ std::function<int()> add_render_command(CLI::App& c) {
   c.add_option("--height", f->height, "Image height")->check(CLI::Range(1, 32768));
   c.add_option("--max-depth", f->max_depth, "Most bounces after the camera ray")->check(CLI::Range(0, 1024));
   c.add_option("--seed", f->seed, "Random seed")->check(CLI::Range(0ll, 4294967295ll));
+  c.add_option("--sampler", f->sampler, "Sampler: sobol (Owen-scrambled, stratified) or independent")
+      ->capture_default_str();
+  c.add_option("--first-sample", f->job.first_sample,
+               "First sample index of each pixel (shards of one render: disjoint ranges merge exactly)")
+      ->check(CLI::Range(0ll, 4294967295ll));
   c.add_option("--accel", f->accel, "Accelerator: none, octree or bvh")->capture_default_str();
   c.add_option("--tile", f->job.tile, "Tile edge in pixels (one dispatch per tile)")
       ->check(CLI::Range(8, 16384))
       ->capture_default_str();
   c.add_option("--tonemap", f->tonemap, "PNG tone mapping: clamp, aces or reinhard")->capture_default_str();
   c.add_option("--exposure", f->job.exposure, "Exposure in EV stops (PNG)")->check(CLI::Range(-64.0, 64.0));
+  c.add_option("--aov", f->aovs,
+               "First-hit layers: albedo, normal, depth (EXR layers, or NAME.albedo.pfm ... beside a PNG/PFM)")
+      ->delimiter(',');
   c.add_option("--stats", f->job.stats, "Write statistics as JSON to this file");
   c.add_option("--checkpoint", f->job.checkpoint, "Checkpoint file (default: the output path + .ckpt)");
   c.add_option("--resume", f->job.resume, "Continue the render saved in this checkpoint");
@@ -50,6 +60,13 @@ std::function<int()> add_render_command(CLI::App& c) {
     RenderJob job = f->job;
     if (!std::isfinite(job.exposure)) throw Error("--exposure", "must be a finite number");  // CLI::Range passes NaN
     job.accel = parse_accel(f->accel);
+    job.sampler = parse_sampler(f->sampler);
+    for (const std::string& a : f->aovs) {
+      const Aov aov = parse_aov(a);
+      if (std::find(job.aovs.begin(), job.aovs.end(), aov) != job.aovs.end())
+        throw Error("--aov", fmt::format("\"{}\" given twice", a));
+      job.aovs.push_back(aov);
+    }
     job.tonemap = parse_tonemap(f->tonemap);
     job.accel_params = f->accel_flags.params();
     if (f->spp > 0) job.spp = f->spp;

@@ -51,7 +51,7 @@ std::function<int()> add_shaders_command(CLI::App& c) {
         {"texel", {{"OT_TEXEL_FETCH", "1"}}},
         {"texel_nospheres", {{"OT_TEXEL_FETCH", "1"}, {"OT_NO_SPHERES", "1"}, {"OT_ROOT_LIST", "0u, 2u, 5u"}}},
     };
-    for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
+    for (const char* program : {"pathtrace.comp", "raycast.comp", "aov.comp"}) {
       for (const auto& [accel, accel_defines] : accels) {
         for (const auto& [read, read_defines] : reads) {
           gpu::Defines defines = accel_defines;
@@ -62,6 +62,11 @@ std::function<int()> add_shaders_command(CLI::App& c) {
         }
       }
     }
+    // The path tracer with the independent sampler (the other variants use Sobol's).
+    gpu::Defines independent = {
+        {"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}, {"OT_TEXEL_FETCH", "1"}, {"OT_SAMPLER_INDEPENDENT", "1"}};
+    write_text(std::filesystem::path(*dir) / "pathtrace_octree_texel_independent.comp",
+               gpu::expand_shader("pathtrace.comp", independent).text);
     // The viewer's display pass: one variant per stage.
     for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) {
       std::filesystem::path out = std::filesystem::path(*dir) / stage;

@@ -10,7 +10,7 @@ Commands::Commands(CLI::App& app) {
   add("render", "Render a scene headless to PNG, EXR or PFM", add_render_command);
   add("stats", "Build the acceleration structure of a scene and report it", add_stats_command);
   add("raycast", "Trace a fixed set of rays without shading and report rays per second", add_raycast_command);
-  add("merge", "Combine checkpoints rendered with different seeds into one image", add_merge_command);
+  add("merge", "Combine checkpoints (other seeds or sample ranges) into one image", add_merge_command);
   add("bench", "Measure the thesis's Table 6.2, ray casting and the scaling series (or --sweep-octree)",
       add_bench_command);
   add("shaders", "List the embedded shaders, or write the expanded program variants", add_shaders_command);

@@ -34,17 +34,30 @@ void write_pfm(const std::filesystem::path& tmp, const Image& image) {
   if (!out) throw Error(tmp.string(), "write failed");
 }
 
-void write_exr(const std::filesystem::path& tmp, const Image& image) {
+std::string channel_name(const std::string& layer, char c) {
+  return layer.empty() ? std::string(1, c) : layer + "." + c;
+}
+
+// Slices for `channels` of an image's pixels (channel k: component k), whose first pixel
+// lies `origin` pixels before base (an EXR data window's offset).
+void insert_slices(Imf::FrameBuffer& fb, const std::string& layer, std::string_view channels, const Image& image,
+                   std::ptrdiff_t origin = 0) {
+  char* base = const_cast<char*>(reinterpret_cast<const char*>(image.pixels.data())) -
+               origin * static_cast<std::ptrdiff_t>(sizeof(vec3));
+  const std::size_t xs = sizeof(vec3), ys = sizeof(vec3) * static_cast<std::size_t>(image.width);
+  for (std::size_t k = 0; k < channels.size() && k < 3; ++k) {
+    fb.insert(channel_name(layer, channels[k]), Imf::Slice(Imf::FLOAT, base + k * sizeof(float), xs, ys, 1, 1, 0.0));
+  }
+}
+
+void write_exr(const std::filesystem::path& tmp, const Image& image, const std::vector<ImageLayer>& layers) {
   Imf::Header header(image.width, image.height);
   header.compression() = Imf::ZIP_COMPRESSION;
-  for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
-  Imf::OutputFile file(tmp.c_str(), header);
   Imf::FrameBuffer fb;
-  char* base = const_cast<char*>(reinterpret_cast<const char*>(image.pixels.data()));
-  const std::size_t xs = sizeof(vec3), ys = sizeof(vec3) * static_cast<std::size_t>(image.width);
-  fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys));
-  fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
-  fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
+  insert_slices(fb, "", "RGB", image);
+  for (const ImageLayer& l : layers) insert_slices(fb, l.name, l.channels, *l.image);
+  for (auto it = fb.begin(); it != fb.end(); ++it) header.channels().insert(it.name(), Imf::Channel(Imf::FLOAT));
+  Imf::OutputFile file(tmp.c_str(), header);
   file.setFrameBuffer(fb);
   file.writePixels(image.height);
 }
@@ -105,10 +118,16 @@ bool is_image_extension(const std::filesystem::path& file) {
   return e == ".png" || e == ".exr" || e == ".pfm";
 }
 
-void write_image(const std::filesystem::path& file, const Image& image, ToneMap curve, float exposure_ev) {
+void write_image(const std::filesystem::path& file, const Image& image, ToneMap curve, float exposure_ev,
+                 const std::vector<ImageLayer>& layers) {
   std::string e = extension(file);
   if (!is_image_extension(file)) {
     throw Error(file.string(), "unknown image format \"" + e + "\" (expected .png, .exr or .pfm)");
+  }
+  if (!layers.empty() && e != ".exr") throw Error(file.string(), "only an EXR file holds extra layers");
+  for (const ImageLayer& l : layers) {
+    if (!l.image || l.image->width != image.width || l.image->height != image.height)
+      throw Error(file.string(), fmt::format("layer {} is not the image's size", l.name));
   }
   if (!std::isfinite(exposure_ev)) throw Error(file.string(), "the exposure is not a finite number");
   // A picture with nothing in it is written, but never silently: say so, and how much.
@@ -126,7 +145,7 @@ void write_image(const std::filesystem::path& file, const Image& image, ToneMap 
   write_atomically(file, [&](const std::filesystem::path& tmp) {
     try {
       if (e == ".png") write_png(tmp, image, rgb);
-      if (e == ".exr") write_exr(tmp, image);
+      if (e == ".exr") write_exr(tmp, image, layers);
       if (e == ".pfm") write_pfm(tmp, image);
     } catch (const Error&) {
       throw Error(file.string(), "cannot write image");
@@ -156,20 +175,15 @@ Image read_pfm(const std::filesystem::path& file) {
   return image;
 }
 
-Image read_exr(const std::filesystem::path& file) {
+Image read_exr(const std::filesystem::path& file, const std::string& layer, std::string_view channels) {
   try {
     Imf::InputFile in(file.c_str());
     Imath::Box2i dw = in.header().dataWindow();
     int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
     Image image(w, h);
-    char* base = reinterpret_cast<char*>(image.pixels.data()) -
-                 (static_cast<std::ptrdiff_t>(dw.min.x) + static_cast<std::ptrdiff_t>(dw.min.y) * w) *
-                     static_cast<std::ptrdiff_t>(sizeof(vec3));
-    const std::size_t xs = sizeof(vec3), ys = sizeof(vec3) * static_cast<std::size_t>(w);
     Imf::FrameBuffer fb;
-    fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys));
-    fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
-    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
+    insert_slices(fb, layer, channels, image,
+                  static_cast<std::ptrdiff_t>(dw.min.x) + static_cast<std::ptrdiff_t>(dw.min.y) * w);
     in.setFrameBuffer(fb);
     in.readPixels(dw.min.y, dw.max.y);
     return image;

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -31,15 +32,26 @@ float linear_to_srgb(float v);
 // 8-bit sRGB, three bytes per pixel, top row first.
 std::vector<std::uint8_t> to_srgb8(const Image& image, ToneMap curve, float exposure_ev);
 
-// Writes by extension: .png (tone mapped sRGB), .exr (32-bit float), .pfm (float, little
-// endian, bottom row first). Throws ot::Error for an unknown extension or I/O failure.
+// A named extra layer of an EXR file: channel "NAME.C" for each letter C of `channels`
+// ("RGB", "XYZ", "Z"), taken from the pixels' x, y and z in that order.
+struct ImageLayer {
+  std::string name;
+  std::string channels;
+  const Image* image = nullptr;
+};
+
+// Writes by extension: .png (tone mapped sRGB), .exr (32-bit float, with any extra
+// layers), .pfm (float, little endian, bottom row first). Throws ot::Error for an unknown
+// extension, layers for another format than EXR, or I/O failure.
 void write_image(const std::filesystem::path& file, const Image& image, ToneMap curve = ToneMap::Clamp,
-                 float exposure_ev = 0.0f);
+                 float exposure_ev = 0.0f, const std::vector<ImageLayer>& layers = {});
 // Whether write_image knows the extension of `file`.
 bool is_image_extension(const std::filesystem::path& file);
 
 Image read_pfm(const std::filesystem::path& file);
-Image read_exr(const std::filesystem::path& file);
+// The RGB channels, or those of a layer ("albedo" with "RGB": albedo.R, albedo.G, albedo.B
+// into x, y, z; a missing channel reads as 0).
+Image read_exr(const std::filesystem::path& file, const std::string& layer = "", std::string_view channels = "RGB");
 Image read_image(const std::filesystem::path& file);  // .pfm, .exr, .hdr, .png
 
 }  // namespace ot

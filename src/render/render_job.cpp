@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <fstream>
@@ -43,6 +44,10 @@ void apply_overrides(const RenderJob& job, Scene& scene) {
   if (job.spp) r.spp = *job.spp;
   if (job.max_depth) r.max_depth = *job.max_depth;
   if (job.seed) r.seed = *job.seed;
+  if (std::uint64_t(job.first_sample) + std::uint64_t(r.spp) > (1ull << 32)) {
+    throw Error("--first-sample",
+                fmt::format("{} + {} spp passes the last sample index of a sequence (2^32)", job.first_sample, r.spp));
+  }
   if (static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height) > (1ull << 28)) {
     throw Error(job.scene.string(), fmt::format("render.width x render.height (or --width x --height): an image of "
                                                 "{}x{} pixels is too large (at most 268 million pixels)",
@@ -60,11 +65,19 @@ Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t s
   if (c.width != static_cast<std::uint32_t>(r.width) || c.height != static_cast<std::uint32_t>(r.height)) {
     throw Error(name, fmt::format("is {}x{}, the render is {}x{}", c.width, c.height, r.width, r.height));
   }
-  if (c.seeds.size() != 1) {
-    throw Error(name, fmt::format("holds the samples of {} seeds (a merge): merge more checkpoints into it instead",
-                                  c.seeds.size()));
+  if (c.ranges.size() != 1 || c.ranges[0].count == SampleRange::kOpenCount) {
+    throw Error(
+        name, fmt::format("holds {} sample ranges (a merge): merge more checkpoints into it instead", c.ranges.size()));
   }
-  if (c.seeds[0] != r.seed) throw Error(name, fmt::format("was rendered with seed {}, not {}", c.seeds[0], r.seed));
+  const SampleRange& range = c.ranges[0];
+  if (range.seed != r.seed) throw Error(name, fmt::format("was rendered with seed {}, not {}", range.seed, r.seed));
+  if (range.sampler != static_cast<std::uint32_t>(job.sampler)) {
+    throw Error(name, fmt::format("was rendered with --sampler {}, not {}",
+                                  sampler_name(static_cast<SamplerKind>(range.sampler)), sampler_name(job.sampler)));
+  }
+  if (range.first != job.first_sample) {
+    throw Error(name, fmt::format("starts at sample {}, not at --first-sample {}", range.first, job.first_sample));
+  }
   if (c.max_depth != static_cast<std::uint32_t>(r.max_depth)) {
     throw Error(name, fmt::format("was rendered with max_depth {}, not {}", c.max_depth, r.max_depth));
   }
@@ -73,13 +86,45 @@ Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t s
   return c;
 }
 
+bool is_exr(const std::filesystem::path& file) {
+  std::string e = file.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e == ".exr";
+}
+
+// The outputs: --out, --checkpoint, --stats, and an AOV file for each --aov beside a PNG or PFM.
+std::vector<FileRole> output_roles(const RenderJob& job, const std::filesystem::path& ckpt) {
+  std::vector<FileRole> outputs = {{"--out", job.out}, {"--checkpoint", ckpt}, {"--stats", job.stats}};
+  if (!is_exr(job.out))
+    for (Aov a : job.aovs) outputs.push_back({"--aov", aov_file(job.out, a)});
+  return outputs;
+}
+
+// Writes the image with its AOVs: as layers of an EXR, else as PFM files beside it.
+void write_image_and_aovs(const RenderJob& job, Renderer& renderer) {
+  const Image image = renderer.image();
+  if (job.aovs.empty()) return write_image(job.out, image, job.tonemap, job.exposure);
+  const Renderer::Aovs aovs = renderer.render_aovs(kAovSamples);
+  std::vector<ImageLayer> layers;
+  for (Aov a : job.aovs) {
+    const std::string name(kAovNames[static_cast<std::size_t>(a)]);
+    if (a == Aov::Albedo) layers.push_back({name, "RGB", &aovs.albedo});
+    if (a == Aov::Normal) layers.push_back({name, "XYZ", &aovs.normal});
+    if (a == Aov::Depth) layers.push_back({name, "Z", &aovs.depth});
+  }
+  if (is_exr(job.out)) return write_image(job.out, image, job.tonemap, job.exposure, layers);
+  write_image(job.out, image, job.tonemap, job.exposure);
+  for (std::size_t i = 0; i < layers.size(); ++i) write_image(aov_file(job.out, job.aovs[i]), *layers[i].image);
+}
+
 Checkpoint snapshot(Renderer& renderer, const Scene& scene, std::uint64_t scene_hash, double seconds) {
   Checkpoint c;
   c.width = static_cast<std::uint32_t>(renderer.width());
   c.height = static_cast<std::uint32_t>(renderer.height());
   c.spp = static_cast<std::uint32_t>(renderer.samples());
   c.max_depth = static_cast<std::uint32_t>(scene.render.max_depth);
-  c.seeds = {scene.render.seed};
+  c.ranges = {
+      {scene.render.seed, static_cast<std::uint32_t>(renderer.options().sampler), renderer.first_sample(), c.spp}};
   c.scene_hash = scene_hash;
   RenderCounters k = renderer.counters();
   c.rays = k.rays;
@@ -91,6 +136,18 @@ Checkpoint snapshot(Renderer& renderer, const Scene& scene, std::uint64_t scene_
 }
 
 }  // namespace
+
+Aov parse_aov(std::string_view name) {
+  for (std::size_t i = 0; i < kAovNames.size(); ++i)
+    if (name == kAovNames[i]) return static_cast<Aov>(i);
+  throw Error("--aov", fmt::format("unknown AOV \"{}\" (expected albedo, normal or depth)", name));
+}
+
+std::filesystem::path aov_file(const std::filesystem::path& out, Aov aov) {
+  std::filesystem::path f = out;
+  f.replace_extension(fmt::format(".{}.pfm", kAovNames[static_cast<std::size_t>(aov)]));
+  return f;
+}
 
 RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop, const ProgressFn& progress) {
   const auto setup_start = Clock::now();
@@ -106,7 +163,7 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   std::error_code ec;
   if (!job.resume.empty() && !std::filesystem::equivalent(job.resume, ckpt, ec))
     inputs.push_back({"the checkpoint resumed from", job.resume});
-  check_outputs({{"--out", job.out}, {"--checkpoint", ckpt}, {"--stats", job.stats}}, inputs);
+  check_outputs(output_roles(job, ckpt), inputs);
   const std::string text = read_scene_text(job.scene);
   Scene scene = parse_scene(text, job.scene);
   const std::uint64_t scene_hash = hash_scene(text, scene);
@@ -121,7 +178,9 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   options.accel = job.accel;
   options.accel_params = job.accel_params;
   options.tile = job.tile;
+  options.sampler = job.sampler;
   Renderer renderer(context.info(), scene, options);
+  renderer.set_first_sample(job.first_sample);
   if (renderer.gpu_scene().degenerate > 0) {
     warn(fmt::format("{}: skipped {} degenerate triangles (zero area, NaN or infinite)", job.scene.string(),
                      renderer.gpu_scene().degenerate));
@@ -154,6 +213,8 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   report.seconds = resumed_seconds + since(start);
   report.interrupted = renderer.samples() < scene.render.spp;
   report.spp = renderer.samples();
+  report.first_sample = job.first_sample;
+  report.sampler = job.sampler;
   report.counters = renderer.counters();
   report.gpu_bytes = renderer.gpu_bytes();
   // Stopped before the first sample of a fresh render: nothing to keep, and earlier
@@ -162,7 +223,7 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   if (!report.wrote_outputs) return report;
 
   write_outputs({[&] { write_checkpoint(ckpt, snapshot(renderer, scene, scene_hash, report.seconds)); },
-                 [&] { write_image(job.out, renderer.image(), job.tonemap, job.exposure); },
+                 [&] { write_image_and_aovs(job, renderer); },
                  [&] {
                    if (!job.stats.empty()) write_stats_json(job.stats, report);
                  }});
@@ -181,6 +242,8 @@ void write_stats_json(const std::filesystem::path& file, const RenderReport& r) 
   j["seconds"] = r.seconds;
   j["setup_seconds"] = r.setup_seconds;
   j["spp"] = r.spp;
+  j["first_sample"] = r.first_sample;
+  j["sampler"] = std::string(sampler_name(r.sampler));
   j["width"] = r.width;
   j["height"] = r.height;
   j["rays"] = r.counters.rays;

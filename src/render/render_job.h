@@ -2,18 +2,29 @@
 // accelerator, trace the passes (resuming from a checkpoint if asked), report progress,
 // stop cleanly on request, and write the image, the checkpoint and the statistics.
 #pragma once
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "accel/accel.h"
 #include "image/image.h"
 #include "render/renderer.h"
 
 namespace ot {
+
+// The first hit's arbitrary output variables (--aov; Renderer::render_aovs): layers of an
+// EXR output, or PFM files beside a PNG or PFM one (out.png -> out.albedo.pfm).
+enum class Aov { Albedo, Normal, Depth };
+inline constexpr std::array<std::string_view, 3> kAovNames = {"albedo", "normal", "depth"};
+Aov parse_aov(std::string_view name);   // throws ot::Error naming --aov
+inline constexpr int kAovSamples = 16;  // camera rays per pixel behind each AOV value
+std::filesystem::path aov_file(const std::filesystem::path& out, Aov aov);
 
 struct RenderJob {
   std::filesystem::path scene;
@@ -22,12 +33,15 @@ struct RenderJob {
   std::optional<std::uint32_t> seed;
   AccelKind accel = AccelKind::Octree;
   AccelParams accel_params;
+  SamplerKind sampler = SamplerKind::Sobol;
+  std::uint32_t first_sample = 0;  // the first sample index of each pixel's sequence (a shard's start)
   int tile = 256;
   ToneMap tonemap = ToneMap::Clamp;
   float exposure = 0.0f;
   std::filesystem::path stats;       // empty: none
   std::filesystem::path checkpoint;  // empty: out + ".ckpt"
   std::filesystem::path resume;      // empty: start afresh
+  std::vector<Aov> aovs;
   bool debug_gl = false;
 };
 
@@ -35,6 +49,8 @@ struct RenderReport {
   double seconds = 0.0;        // rendering wall time (this run plus a resumed checkpoint's)
   double setup_seconds = 0.0;  // loading, building, uploading, compiling
   int spp = 0;
+  std::uint32_t first_sample = 0;
+  SamplerKind sampler = SamplerKind::Sobol;
   int width = 0, height = 0;
   RenderCounters counters;
   AccelStats accel;

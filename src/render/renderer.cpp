@@ -16,6 +16,7 @@ Renderer::Renderer(const gpu::GlInfo& gl, Scene& scene, const RendererOptions& o
   buffers_.upload_geometry(gpu_scene_);
   accel_ = build_accel(options.accel, gpu_scene_, options.accel_params);
   buffers_.upload_accel(accel_);
+  buffers_.set_sampler(options.sampler);
   counters_ = gpu::Buffer("counter", OT_COUNTER_COUNT * sizeof(std::uint32_t), nullptr, gl_);
   set_image_size(width_, height_);
 }
@@ -42,9 +43,8 @@ void Renderer::set_max_depth(int max_depth) {
   reset();
 }
 
-void Renderer::set_seed(std::uint32_t seed) {
-  seed_ = seed;
-  update_params();
+void Renderer::set_first_sample(std::uint32_t first) {
+  first_sample_ = first;
   reset();
 }
 
@@ -104,7 +104,8 @@ const gpu::Program& Renderer::bind_kernel() {
   accum_.bind(OT_BINDING_ACCUM);
   counters_.bind(OT_BINDING_COUNTERS);
   ids_.bind(OT_BINDING_IDS);
-  glUniform1ui(program.uniform("u_sample_index"), static_cast<GLuint>(samples_));
+  glUniform1ui(program.uniform("u_sample_index"),
+               static_cast<GLuint>(first_sample_ + static_cast<std::uint32_t>(samples_)));
   return program;
 }
 
@@ -168,8 +169,8 @@ void check_loops_finished(std::uint64_t truncated, const gpu::GlInfo& gl, const 
                   gl.renderer, truncated, what));
 }
 
-void Renderer::read_counters() {
-  if (pending_bound_ == 0) return;
+void Renderer::read_counters(bool force) {
+  if (pending_bound_ == 0 && !force) return;
   std::uint32_t c[OT_COUNTER_COUNT] = {};
   counters_.download(c, sizeof(c));
   counters_.clear();
@@ -200,6 +201,35 @@ void Renderer::set_accumulation(const std::vector<vec4>& accum, int samples, con
   next_tile_ = 0;
   read_counters();
   totals_ = counters;
+}
+
+Renderer::Aovs Renderer::render_aovs(int samples) {
+  const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  gpu::Buffer aov("AOV", pixels * 3 * sizeof(vec4), nullptr, gl_);
+  read_counters();
+  const gpu::Program& program = buffers_.program("aov.comp");
+  program.use();
+  buffers_.bind();
+  aov.bind(OT_BINDING_AOV);
+  counters_.bind(OT_BINDING_COUNTERS);
+  glUniform1ui(program.uniform("u_samples"), static_cast<GLuint>(samples));
+  for (int i = 0; i < tiles_per_pass(); ++i) {
+    const TileRect r = tile_rect(i);
+    glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(r.x), static_cast<GLuint>(r.y));
+    glDispatchCompute(static_cast<GLuint>((r.width + 7) / 8), static_cast<GLuint>((r.height + 7) / 8), 1);
+  }
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+  gpu::check_gl("AOVs");
+  read_counters(true);  // the AOV kernel counts no rays, only loops the driver cut short
+  std::vector<vec4> data(pixels * 3);
+  aov.download(data.data(), data.size() * sizeof(vec4));
+  Aovs out{Image(width_, height_), Image(width_, height_), Image(width_, height_)};
+  for (std::size_t i = 0; i < pixels; ++i) {
+    out.albedo.pixels[i] = vec3(data[3 * i]);
+    out.normal.pixels[i] = vec3(data[3 * i + 1]);
+    out.depth.pixels[i] = vec3(data[3 * i + 2]);
+  }
+  return out;
 }
 
 Image Renderer::image() const {

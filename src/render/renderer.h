@@ -8,6 +8,7 @@
 
 #include "accel/accel.h"
 #include "image/image.h"
+#include "render/sampler_kind.h"
 #include "render/scene_buffers.h"
 #include "scene/gpu_scene.h"
 #include "scene/scene.h"
@@ -31,6 +32,7 @@ struct RendererOptions {
   bool texel_fetch = true;  // false: the kernels read storage buffers only (see SceneBuffers)
   bool specialize = true;   // false: the kernels keep their sphere code in a scene without spheres,
                             // and read the octree's root list from the parameter block
+  SamplerKind sampler = SamplerKind::Sobol;
 };
 
 class Renderer {
@@ -40,7 +42,8 @@ public:
 
   void set_image_size(int width, int height);
   void set_max_depth(int max_depth);
-  void set_seed(std::uint32_t seed);
+  // Pass k draws sample index first + k of each pixel's sequence (shards of one render).
+  void set_first_sample(std::uint32_t first);
   void set_tile(int tile);
   void set_accel(AccelKind kind);
   // After changing scene.camera, scene.background or scene.materials.
@@ -66,6 +69,7 @@ public:
   int next_tile() const { return next_tile_; }
 
   int samples() const { return samples_; }
+  std::uint32_t first_sample() const { return first_sample_; }
   int width() const { return width_; }
   int height() const { return height_; }
   RenderCounters counters();
@@ -73,7 +77,16 @@ public:
   void set_accumulation(const std::vector<vec4>& accum, int samples, const RenderCounters& counters);
   Image image() const;
 
+  // The first hit's albedo, shading normal and depth (along the view axis) per pixel, each
+  // the mean over `samples` camera rays at the path tracer's pixel positions (aov.comp);
+  // depth's image holds the depth in x and the share of rays that hit in y.
+  struct Aovs {
+    Image albedo, normal, depth;
+  };
+  Aovs render_aovs(int samples);
+
   AccelKind accel() const { return accel_.kind; }
+  const RendererOptions& options() const { return options_; }
   const AccelStats& accel_stats() const { return accel_.stats; }
   const Accel& accel_data() const { return accel_; }
   const GpuScene& gpu_scene() const { return gpu_scene_; }
@@ -85,7 +98,7 @@ public:
 private:
   void update_params();
   const gpu::Program& bind_kernel();  // the path tracer, its buffers and this pass's sample index
-  void read_counters();
+  void read_counters(bool force = false);
 
   const gpu::GlInfo& gl_;
   Scene& scene_;
@@ -98,6 +111,7 @@ private:
   bool object_ids_ = false;
   int width_ = 0, height_ = 0, max_depth_ = 0;
   std::uint32_t seed_ = 0;
+  std::uint32_t first_sample_ = 0;
   int samples_ = 0;
   int next_tile_ = 0;
   std::uint64_t pending_bound_ = 0;  // most rays the GPU counters may hold now

@@ -93,6 +93,7 @@ const gpu::Program& SceneBuffers::program(const std::string& file) {
   gpu::Defines defines;
   if (texel_fetch_) defines.emplace_back("OT_TEXEL_FETCH", "1");
   if (sphere_free_) defines.emplace_back("OT_NO_SPHERES", "1");
+  if (sampler_ == SamplerKind::Independent) defines.emplace_back("OT_SAMPLER_INDEPENDENT", "1");
   if (accel_ == AccelKind::Octree) {
     defines.emplace_back("OT_ACCEL_OCTREE", "1");
     defines.emplace_back("OT_OCTREE_STACK", std::to_string(stack_));
@@ -109,6 +110,11 @@ const gpu::Program& SceneBuffers::program(const std::string& file) {
     if (prims_ > kBruteUnrollFrom) defines.emplace_back("OT_BRUTE_UNROLL", "1");
   }
   return programs_.emplace(file, gpu::Program(file, defines)).first->second;
+}
+
+void SceneBuffers::set_sampler(SamplerKind kind) {
+  if (kind != sampler_) programs_.clear();
+  sampler_ = kind;
 }
 
 std::uint64_t SceneBuffers::bytes() const {

@@ -15,6 +15,7 @@
 #include "accel/accel.h"
 #include "gpu/buffer.h"
 #include "gpu/program.h"
+#include "render/sampler_kind.h"
 #include "scene/gpu_scene.h"
 
 namespace ot {
@@ -30,6 +31,7 @@ public:
   void bind() const;
   // The program for `file` compiled for the current accelerator (cached).
   const gpu::Program& program(const std::string& file);
+  void set_sampler(SamplerKind kind);  // the path tracer's sampler (recompiles on a change)
 
   std::uint64_t bytes() const;                       // every buffer uploaded
   bool texel_fetch() const { return texel_fetch_; }  // the kernels read by texel fetches
@@ -47,6 +49,7 @@ private:
   gpu::Buffer params_, triangles_, normals_, spheres_, materials_, lights_, nodes_, indices_;
   gpu::TexelView triangle_texels_, index_texels_, node_texels_;
   AccelKind accel_ = AccelKind::None;
+  SamplerKind sampler_ = SamplerKind::Sobol;
   std::uint32_t stack_ = 2;
   std::vector<std::uint32_t> root_list_;
   std::uint32_t prims_ = 0;

@@ -17,6 +17,7 @@ using uint = std::uint32_t;
 // Pure functions: random numbers, sampling, normal packing, materials.
 struct Functions {
 #include "rng.glsl"
+#include "sampler.glsl"
 #include "sampling.glsl"
 #include "normals.glsl"
 #include "bsdf.glsl"

@@ -31,6 +31,7 @@ using uint = std::uint32_t;
 #define OT_BINDING_RAYS 10
 #define OT_BINDING_HITS 11
 #define OT_BINDING_IDS 12
+#define OT_BINDING_AOV 13
 
 // Texture units of the buffer-texture views of the traversal's data (OT_TEXEL_FETCH): the
 // triangle, primitive-index and node buffers, read as 32-bit unsigned texels (RGBA for

@@ -11,6 +11,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "layout.h"
 #include "buffers.glsl"
 #include "rng.glsl"
+#include "sampler.glsl"
 #include "sampling.glsl"
 #include "normals.glsl"
 #include "intersect.glsl"
@@ -29,9 +30,10 @@ uniform uint u_sample_index;
 #define OT_RR_START_DEPTH 3u
 
 // Direct light at a diffuse point by one light sample, weighted against BSDF sampling.
-vec3 direct_light(Surface s, vec3 albedo, OT_INOUT(uint) rng, OT_INOUT(uint) rays, OT_INOUT(uint) hits) {
-  float u_pick = rng_next(rng);
-  vec2 u = rng_next2(rng);
+vec3 direct_light(Surface s, vec3 albedo, OT_INOUT(Sampler) smp, uint depth, OT_INOUT(uint) rays,
+                  OT_INOUT(uint) hits) {
+  float u_pick = sampler_1d(smp, bounce_dim(depth, OT_DIM_LIGHT_PICK));
+  vec2 u = sampler_2d(smp, bounce_dim(depth, OT_DIM_LIGHT));
   if (params.num_lights == 0u) return vec3(0.0f);
   LightSample ls = sample_light(s.p, u_pick, u);
   vec3 w = ls.point - s.p;
@@ -48,16 +50,16 @@ vec3 direct_light(Surface s, vec3 albedo, OT_INOUT(uint) rng, OT_INOUT(uint) ray
   return albedo * OT_INV_PI * cos_s * ls.emission * (weight / ls.pdf);
 }
 
-BsdfSample sample_material(Material m, Surface s, vec3 wo, OT_INOUT(uint) rng) {
-  vec2 u = rng_next2(rng);
+BsdfSample sample_material(Material m, Surface s, vec3 wo, OT_INOUT(Sampler) smp, uint depth) {
+  vec2 u = sampler_2d(smp, bounce_dim(depth, OT_DIM_BSDF));
   if (m.type == OT_MAT_MIRROR) return sample_mirror(m.albedo, s.ns, wo);
   if (m.type == OT_MAT_GLASS) return sample_glass(m.albedo, m.ior, s.front ? s.ns : -s.ns, wo, u.x);
   return sample_diffuse(m.albedo, s.ns, u);
 }
 
 // first_object: the object the camera ray hit, or OT_NO_OBJECT (for picking highlights).
-vec3 trace_path(uvec2 pixel, OT_INOUT(uint) rng, OT_INOUT(uint) rays, OT_INOUT(uint) hits, OT_OUT(uint) first_object) {
-  vec3 d = camera_direction(vec2(pixel) + rng_next2(rng));
+vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOUT(uint) hits, OT_OUT(uint) first_object) {
+  vec3 d = camera_direction(vec2(pixel) + sampler_2d(smp, OT_DIM_PIXEL));
   vec3 o = camera_origin(d);
   vec3 radiance = vec3(0.0f);
   vec3 beta = vec3(1.0f);
@@ -85,8 +87,8 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(uint) rng, OT_INOUT(uint) rays, OT_INOUT(u
     }
     if (depth >= params.max_depth) break;
     vec3 wo = -d;
-    if (m.type == OT_MAT_DIFFUSE) radiance += beta * direct_light(s, m.albedo, rng, rays, hits);
-    BsdfSample bs = sample_material(m, s, wo, rng);
+    if (m.type == OT_MAT_DIFFUSE) radiance += beta * direct_light(s, m.albedo, smp, depth, rays, hits);
+    BsdfSample bs = sample_material(m, s, wo, smp, depth);
     float side = dot(bs.wi, s.ng);
     // Only glass may send the path through the surface; a direction below the real surface
     // (possible with shading normals) ends the path.
@@ -99,7 +101,7 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(uint) rng, OT_INOUT(uint) rays, OT_INOUT(u
     d = bs.wi;
     if (depth + 1u >= OT_RR_START_DEPTH) {
       float q = min(max(beta.x, max(beta.y, beta.z)), 0.95f);
-      if (rng_next(rng) >= q) break;
+      if (sampler_1d(smp, bounce_dim(depth, OT_DIM_RR)) >= q) break;
       beta /= q;
     }
     finished = false;
@@ -115,9 +117,9 @@ void main() {
   uint hits = 0u;
   if (pixel.x < params.image_width && pixel.y < params.image_height) {
     uint index = pixel.y * params.image_width + pixel.x;
-    uint rng = rng_init(params.seed, index, u_sample_index);
+    Sampler smp = sampler_start(params.seed, index, u_sample_index);
     uint first_object;
-    vec3 radiance = trace_path(pixel, rng, rays, hits, first_object);
+    vec3 radiance = trace_path(pixel, smp, rays, hits, first_object);
     if ((params.flags & OT_FLAG_OBJECT_IDS) != 0u) ids[index] = first_object;
     if (ot_loop_truncated != 0u) {
       atomicAdd(group_counters[OT_COUNTER_TRUNCATED], 1u);
