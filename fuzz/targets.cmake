@@ -4,5 +4,5 @@
 if(NOT TARGET octrace_fuzz_targets)
   add_library(octrace_fuzz_targets STATIC ${PROJECT_SOURCE_DIR}/fuzz/fuzz_targets.cpp)
   target_include_directories(octrace_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR}/fuzz)
-  target_link_libraries(octrace_fuzz_targets PUBLIC octrace_core PRIVATE ZLIB::ZLIB)
+  target_link_libraries(octrace_fuzz_targets PUBLIC octrace_accel PRIVATE ZLIB::ZLIB)
 endif()

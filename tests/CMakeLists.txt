@@ -7,7 +7,7 @@ add_library(octrace_test_support STATIC
   support/brute_reference.cpp
 )
 target_include_directories(octrace_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(octrace_test_support PUBLIC octrace_core GTest::gtest)
+target_link_libraries(octrace_test_support PUBLIC octrace_accel GTest::gtest)
 target_compile_definitions(octrace_test_support PUBLIC
   OCTRACE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets/models"
   OCTRACE_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
@@ -33,7 +33,7 @@ add_executable(octrace_cpu_tests
   checkpoint_test.cpp
   shader_source_test.cpp
 )
-target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main PkgConfig::STB)
+target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main PkgConfig::STB)
 gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
 
 # The fuzzers' kept corpora and crashers, and the bad files of tests/data/bad, through the
@@ -56,7 +56,7 @@ if(NOT OCTRACE_SANITIZE)
     render_job_test.cpp
     scale_test.cpp
   )
-  target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main)
+  target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main)
   gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
   # Every shader program variant, expanded as the driver sees it, through glslangValidator.

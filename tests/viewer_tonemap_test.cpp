@@ -11,7 +11,7 @@ namespace ot::glsl {
 namespace {
 // clang-format off
 struct Tonemap {
-#include "tonemap.glsl"
+#include "shaders/tonemap.glsl"
 };
 // clang-format on
 

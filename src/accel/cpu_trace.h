@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "accel/counting_kernels.h"
 #include "accel/ray_work.h"
-#include "shaders/kernels.h"
 
 namespace ot {
 

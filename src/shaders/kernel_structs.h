@@ -1,5 +1,6 @@
-// The kernel structs of kernels.h, included there twice (no include guard): OT_KERNEL
-// names them, OT_WORK_STEP / OT_WORK_TEST count or do nothing. Include kernels.h instead.
+// The kernel structs, included twice (no include guard): by shaders/kernels.h as the GPU
+// runs them and by accel/counting_kernels.h counting each ray's work. OT_KERNEL names
+// them, OT_WORK_STEP / OT_WORK_TEST count or do nothing. Include one of those instead.
 // clang-format off
 // Intersection over the scene arrays, and camera rays.
 struct OT_KERNEL(SceneKernel) : Functions {

@@ -1,12 +1,16 @@
 // The CPU mirrors of the GLSL kernels: each struct includes the shared .glsl files in its
 // body, and its members carry the names of the GLSL buffers, so the C++ code below *is*
 // the GPU code, compiled for the CPU (used by tests, picking and the CPU ray caster).
+// The kernels that count each ray's work are accel/counting_kernels.h.
 #pragma once
 #include <span>
 
-#include "accel/ray_work.h"
 #include "shaders/glsl_cpp.h"
 #include "shaders/layout.h"
+
+namespace ot {
+struct RayWork;  // accel/ray_work.h; only the counting kernels use it
+}
 
 // The includes below are code, in the order the shaders include them: clang-format keeps out.
 // clang-format off
@@ -22,18 +26,10 @@ struct Functions {
 #include "bsdf.glsl"
 };
 
-// The kernels, twice: as the GPU runs them, and (Counting...) counting each ray's work
-// into a RayWork (accel/ray_work.h) through the OT_WORK_ hooks, which are empty in GLSL.
+// The kernels as the GPU runs them: the OT_WORK_ hooks are empty, as in GLSL.
 #define OT_KERNEL(name) name
 #define OT_WORK_STEP()
 #define OT_WORK_TEST()
-#include "shaders/kernel_structs.h"
-#undef OT_KERNEL
-#undef OT_WORK_STEP
-#undef OT_WORK_TEST
-#define OT_KERNEL(name) Counting##name
-#define OT_WORK_STEP() work->step()
-#define OT_WORK_TEST() work->test()
 #include "shaders/kernel_structs.h"
 #undef OT_KERNEL
 #undef OT_WORK_STEP

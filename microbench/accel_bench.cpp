@@ -1,6 +1,6 @@
 // Micro-benchmarks of the accelerators' CPU side: building the octree and the BVH of the
 // thesis's scenes, and moving the dragon (transform, GPU arrays, rebuild), which the
-// viewer does on every drag. Run: build/release/bench/octrace_micro_bench
+// viewer does on every drag. Run: build/release/microbench/octrace_micro_bench
 #include <benchmark/benchmark.h>
 
 #include <map>

@@ -1,0 +1,6 @@
+# octrace_scene: scene JSON, meshes through assimp (in a child process), and GpuScene, the
+# flat arrays the GPU reads.
+octrace_layer(scene
+  SOURCES scene.cpp scene_json.cpp load_mesh.cpp mesh_order.cpp gpu_scene.cpp
+  PUBLIC octrace_core octrace_shaders nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp ZLIB::ZLIB)

@@ -1,0 +1,10 @@
+# octrace_shaders: the shader files. The GLSL/C++ subset headers (layout.h, glsl_cpp.h,
+# kernels.h and the .glsl files they include) are a header-only layer for the CPU mirrors;
+# the gpu layer embeds every file listed here into the binary at build time.
+octrace_layer(shaders PUBLIC octrace_core)
+set(OCTRACE_SHADERS
+  prelude.glsl layout.h buffers.glsl rng.glsl sampling.glsl normals.glsl intersect.glsl accel.glsl
+  leaf.glsl shift_stack.glsl trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
+  pathtrace.comp raycast.comp tonemap.glsl display_resolve.comp display.vert display.frag)
+set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)
+set(OCTRACE_SHADER_DIR ${CMAKE_CURRENT_SOURCE_DIR} PARENT_SCOPE)
