@@ -9,21 +9,10 @@ set -u
 O=$OCTRACE
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$(dirname "$0")/lib.sh"
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
 
-expect_error() {
-  local desc=$1 want=$2
-  shift 2
-  "$@" > "$T/out" 2> "$T/err"
-  local rc=$?
-  [ $rc -eq 1 ] || { fail "$desc: exit $rc, expected 1"; return; }
-  [ "$(wc -l < "$T/err")" -eq 1 ] || { fail "$desc: expected one line, got: $(cat "$T/err")"; return; }
-  grep -q '^octrace: error: ' "$T/err" || fail "$desc: no 'octrace: error:' prefix: $(cat "$T/err")"
-  grep -qF -- "$want" "$T/err" || fail "$desc: '$want' not in: $(cat "$T/err")"
-}
 expect_error "bad size" "--size" "$O" bench --size 600 --no-plots
 expect_error "unknown accelerator" "unknown accelerator \"kdtree\"" "$O" bench --accels kdtree --no-plots
 expect_error "repeated accelerator" "given twice" "$O" bench --accels bvh,bvh --no-plots

@@ -9,20 +9,7 @@ O=$OCTRACE
 S=$ROOT/scenes/cornell-bunny.json
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# expect_error DESCRIPTION EXPECTED-SUBSTRING COMMAND...
-expect_error() {
-  local desc=$1 want=$2
-  shift 2
-  "$@" > "$T/out" 2> "$T/err"
-  local rc=$?
-  [ $rc -eq 1 ] || { fail "$desc: exit $rc, expected 1 ($(head -c 300 "$T/err"))"; return; }
-  [ "$(grep -vc '^octrace: warning: ' "$T/err")" -eq 1 ] || { fail "$desc: expected one error line, got: $(cat "$T/err")"; return; }
-  grep -q '^octrace: error: ' "$T/err" || fail "$desc: no 'octrace: error:' prefix: $(cat "$T/err")"
-  grep -qF -- "$want" "$T/err" || fail "$desc: '$want' not in: $(cat "$T/err")"
-}
+. "$(dirname "$0")/lib.sh"
 
 small=(--width 32 --height 24 --spp 2 -q)
 

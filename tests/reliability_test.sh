@@ -10,9 +10,8 @@ O=$OCTRACE
 B=$ROOT/tests/data/bad
 T=$(mktemp -d)
 trap 'chmod -R u+w "$T" 2> /dev/null; rm -rf "$T"' EXIT
-failures=0
+. "$(dirname "$0")/lib.sh"
 checks=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 limit=120  # seconds; a run that takes longer is a hang
 small=(--width 32 --height 24 --spp 2 -q)
 

@@ -14,8 +14,7 @@ cleanup() {
   rm -rf "$T"
 }
 trap cleanup EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$(dirname "$0")/lib.sh"
 cd "$T" || exit 1
 
 # 640 x 400 window, fov 40: the sphere (radius 0.8 at the origin, camera at z = 5) covers
@@ -38,17 +37,6 @@ cat > scene.json << 'JSON'
 }
 JSON
 
-# expect_error DESCRIPTION EXPECTED-SUBSTRING COMMAND...
-expect_error() {
-  local desc=$1 want=$2
-  shift 2
-  "$@" > out.txt 2> err.txt
-  local rc=$?
-  [ $rc -eq 1 ] || { fail "$desc: exit $rc, expected 1"; return; }
-  [ "$(wc -l < err.txt)" -eq 1 ] || { fail "$desc: expected one line, got: $(cat err.txt)"; return; }
-  grep -q '^octrace: error: ' err.txt || fail "$desc: no 'octrace: error:' prefix: $(cat err.txt)"
-  grep -qF -- "$want" err.txt || fail "$desc: '$want' not in: $(cat err.txt)"
-}
 expect_error "no display" "use \`octrace render" env -u DISPLAY -u WAYLAND_DISPLAY "$O" view scene.json
 expect_error "no OpenGL 4.3" "needs OpenGL 4.3" env MESA_GL_VERSION_OVERRIDE=3.3 "$O" view scene.json
 expect_error "missing scene" "nothing.json: cannot open scene file" "$O" view nothing.json

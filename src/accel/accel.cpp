@@ -6,23 +6,11 @@
 
 namespace ot {
 
-std::string_view accel_name(AccelKind kind) {
-  switch (kind) {
-    case AccelKind::None:
-      return "none";
-    case AccelKind::Octree:
-      return "octree";
-    case AccelKind::Bvh:
-      return "bvh";
-  }
-  return "none";
-}
+std::string_view accel_name(AccelKind kind) { return kAccelNames.name(kind); }
 
 AccelKind parse_accel(std::string_view name) {
-  if (name == "none") return AccelKind::None;
-  if (name == "octree") return AccelKind::Octree;
-  if (name == "bvh") return AccelKind::Bvh;
-  throw Error("--accel", "unknown accelerator \"" + std::string(name) + "\" (expected none, octree or bvh)");
+  if (auto kind = kAccelNames.find(name)) return *kind;
+  throw Error("--accel", "unknown accelerator \"" + std::string(name) + "\" (expected " + kAccelNames.list() + ")");
 }
 
 float accel_margin(const Aabb& b) {

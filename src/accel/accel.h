@@ -8,11 +8,13 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/names.h"
 #include "scene/gpu_scene.h"
 
 namespace ot {
 
 enum class AccelKind { None, Octree, Bvh };
+inline constexpr NameTable<AccelKind, 3> kAccelNames{{"none", "octree", "bvh"}};
 
 std::string_view accel_name(AccelKind kind);
 // "none", "octree" or "bvh"; throws ot::Error otherwise.

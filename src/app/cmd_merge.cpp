@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/checkpoint.h"
@@ -27,11 +28,9 @@ std::function<int()> add_merge_command(CLI::App& c) {
   c.add_option("checkpoints", f->inputs, "Checkpoints to combine (from octrace render)")->required();
   c.add_option("--out,-o", f->out, "Output image (.png, .exr, .pfm)")->required();
   c.add_option("--checkpoint", f->checkpoint, "Also write the merged checkpoint here");
-  c.add_option("--tonemap", f->tonemap, "PNG tone mapping: clamp, aces or reinhard")->capture_default_str();
-  c.add_option("--exposure", f->exposure, "Exposure in EV stops (PNG)")->check(CLI::Range(-64.0, 64.0));
+  add_tone_flags(c, f->tonemap, f->exposure, "PNG");
   return [f] {
-    if (!std::isfinite(f->exposure)) throw Error("--exposure", "must be a finite number");  // CLI::Range passes NaN
-    ToneMap tm = parse_tonemap(f->tonemap);
+    ToneMap tm = check_tone_flags(f->tonemap, f->exposure);
     if (!is_image_extension(f->out)) throw Error(f->out, "unknown image format (expected .png, .exr or .pfm)");
     std::vector<FileRole> inputs;
     for (const std::string& in : f->inputs) inputs.push_back({"an input checkpoint", in});

@@ -38,8 +38,7 @@ std::function<int()> add_render_command(CLI::App& c) {
   c.add_option("--tile", f->job.tile, "Tile edge in pixels (one dispatch per tile)")
       ->check(CLI::Range(8, 16384))
       ->capture_default_str();
-  c.add_option("--tonemap", f->tonemap, "PNG tone mapping: clamp, aces or reinhard")->capture_default_str();
-  c.add_option("--exposure", f->job.exposure, "Exposure in EV stops (PNG)")->check(CLI::Range(-64.0, 64.0));
+  add_tone_flags(c, f->tonemap, f->job.exposure, "PNG");
   c.add_option("--stats", f->job.stats, "Write statistics as JSON to this file");
   c.add_option("--checkpoint", f->job.checkpoint, "Checkpoint file (default: the output path + .ckpt)");
   c.add_option("--resume", f->job.resume, "Continue the render saved in this checkpoint");
@@ -48,9 +47,8 @@ std::function<int()> add_render_command(CLI::App& c) {
   add_accel_flags(c, f->accel_flags);
   return [f] {
     RenderJob job = f->job;
-    if (!std::isfinite(job.exposure)) throw Error("--exposure", "must be a finite number");  // CLI::Range passes NaN
+    job.tonemap = check_tone_flags(f->tonemap, job.exposure);
     job.accel = parse_accel(f->accel);
-    job.tonemap = parse_tonemap(f->tonemap);
     job.accel_params = f->accel_flags.params();
     if (f->spp > 0) job.spp = f->spp;
     if (f->width > 0) job.width = f->width;

@@ -7,8 +7,8 @@
 #include <fstream>
 
 #include "app/commands.h"
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "gpu/shader_source.h"
 
 namespace ot::app {
@@ -16,12 +16,7 @@ namespace {
 
 // Writes the file atomically, checking that every byte went, and lists it.
 void write_text(const std::filesystem::path& out, const std::string& text) {
-  write_atomically(out, [&](const std::filesystem::path& tmp) {
-    std::ofstream file(tmp, std::ios::binary);
-    file << text;
-    file.close();
-    if (!file) throw Error(out.string(), "cannot write");
-  });
+  write_text_atomically(out, text);
   std::printf("%s\n", out.c_str());
 }
 

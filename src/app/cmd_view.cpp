@@ -33,8 +33,7 @@ std::function<int()> add_view_command(CLI::App& c) {
   c.add_option("--seed", f->seed, "Random seed")->check(CLI::Range(0ll, 4294967295ll));
   c.add_option("--accel", f->accel, "Accelerator: none, octree or bvh (switch live in the panel)")
       ->capture_default_str();
-  c.add_option("--tonemap", f->tonemap, "Tone mapping: clamp, aces or reinhard")->capture_default_str();
-  c.add_option("--exposure", f->options.exposure, "Exposure in EV stops")->check(CLI::Range(-64.0, 64.0));
+  add_tone_flags(c, f->tonemap, f->options.exposure, "");
   c.add_option("--budget-ms", f->options.budget_ms,
                "Tracing per frame in milliseconds: lower keeps input snappier, higher converges faster")
       ->check(CLI::Range(1.0, 1000.0))
@@ -56,10 +55,9 @@ std::function<int()> add_view_command(CLI::App& c) {
   return [f] {
     viewer::ViewerOptions o = f->options;
     // CLI11's range checks let NaN through.
-    if (!std::isfinite(o.exposure)) throw Error("--exposure", "must be a finite number of EV stops");
+    o.tonemap = check_tone_flags(f->tonemap, o.exposure);
     if (!std::isfinite(o.budget_ms)) throw Error("--budget-ms", "must be a finite number of milliseconds");
     o.accel = parse_accel(f->accel);
-    o.tonemap = parse_tonemap(f->tonemap);
     o.accel_params = f->accel_flags.params();
     o.preview = !f->no_preview;
     if (f->width > 0) o.width = f->width;

@@ -2,7 +2,10 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 #include "accel/accel.h"
+#include "image/image.h"
 
 namespace ot::app {
 
@@ -19,5 +22,10 @@ struct AccelFlags {
 };
 
 void add_accel_flags(CLI::App& c, AccelFlags& f);
+
+// --tonemap and --exposure (render, merge, view); `applies` says to what, e.g. "PNG".
+void add_tone_flags(CLI::App& c, std::string& tonemap, float& exposure, const std::string& applies);
+// The tone map --tonemap names; throws ot::Error for an unknown one or a non-finite exposure.
+ToneMap check_tone_flags(const std::string& tonemap, float exposure);
 
 }  // namespace ot::app

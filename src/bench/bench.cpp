@@ -15,6 +15,7 @@
 #include "bench/report.h"
 #include "bench/runner.h"
 #include "bench/scenes.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "gpu/context.h"
 #include "scene/gpu_scene.h"
@@ -24,9 +25,6 @@
 
 namespace ot::bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 constexpr std::uint32_t kRaySeed = 1;  // the seed `octrace raycast` uses by default
 
@@ -384,7 +382,7 @@ TableScene load_table_scene(const BenchScene& bs, const BenchOptions& o) {
   try {
     const auto t = Clock::now();
     Scene scene = load_scene(bs.file);
-    load_seconds = since(t);
+    load_seconds = seconds_since(t);
     scene.render.width = o.width;
     scene.render.height = o.height;
     scene.render.spp = o.spp;
@@ -479,7 +477,7 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
   auto save = [&] {
     results.machine.finished = local_time_iso();
     results.machine.load_end = load_average();
-    results.wall_seconds = since(bench_start);
+    results.wall_seconds = seconds_since(bench_start);
     write_bench_reports(o.out, results);
   };
 
@@ -550,7 +548,7 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
       try {
         const auto t = Clock::now();
         Scene scene = load_scene_with_model(scene_dir / ("cornell-" + mesh.base_scene + ".json"), model);
-        const double load_seconds = since(t);
+        const double load_seconds = seconds_since(t);
         scene.render.width = o.width;
         scene.render.height = o.height;
         scene.render.spp = o.spp;

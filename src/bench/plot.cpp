@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 
 extern char** environ;
 
@@ -76,11 +76,7 @@ std::string find_plot_python() {
 
 std::vector<fs::path> draw_plots(const fs::path& dir, const std::string& python) {
   const fs::path script = dir / "plot_bench.py";
-  write_atomically(script, [&](const fs::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << plot_script();
-    if (!out) throw Error(script.string(), "cannot write");
-  });
+  write_text_atomically(script, plot_script());
   const fs::path log = dir / "plot.log";
   int rc = run_logged({python, fs::absolute(script).string(), fs::absolute(dir).string()}, log);
   if (rc != 0) {

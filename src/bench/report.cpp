@@ -10,8 +10,8 @@
 
 #include "accel/accel.h"
 #include "accel/ray_work.h"
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file.h"
 
 namespace ot::bench {
 namespace {
@@ -233,13 +233,7 @@ json settings_json(const BenchSettings& s) {
   return j;
 }
 
-void write_text(const std::filesystem::path& file, const std::string& text) {
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw Error(file.string(), "cannot write");
-  });
-}
+void write_text(const std::filesystem::path& file, const std::string& text) { write_text_atomically(file, text); }
 
 // Markdown helpers. Figures are rounded for reading; the CSV and JSON files hold them whole.
 std::string fixed(double v, int digits) { return has(v) ? fmt::format("{:.{}f}", v, digits) : "–"; }

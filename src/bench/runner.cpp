@@ -7,13 +7,11 @@
 #include <cmath>
 
 #include "bench/machine.h"
+#include "core/clock.h"
 #include "core/error.h"
 
 namespace ot::bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::optional<double> used_gpu_memory_mb(const gpu::GlInfo& gl) {
   if (!gl.nvx_memory_info) return std::nullopt;
@@ -39,7 +37,7 @@ RenderMeasurement measure_render(const gpu::GlInfo& gl, Scene& scene, AccelKind 
   Renderer renderer(gl, scene, options);
   renderer.prepare();
   glFinish();
-  m.setup_seconds = since(setup_start);
+  m.setup_seconds = seconds_since(setup_start);
   m.accel = renderer.accel_stats();
   m.triangles = renderer.gpu_scene().triangles.size();
   m.spheres = renderer.gpu_scene().spheres.size();
@@ -56,7 +54,7 @@ RenderMeasurement measure_render(const gpu::GlInfo& gl, Scene& scene, AccelKind 
     const auto probe = Clock::now();
     renderer.render_tiles(1);
     glFinish();
-    const double t = std::max(1e-6, since(probe));
+    const double t = std::max(1e-6, seconds_since(probe));
     RenderCounters c = renderer.counters();
     base_rays = c.rays;
     base_hits = c.rays_hit;
@@ -73,7 +71,7 @@ RenderMeasurement measure_render(const gpu::GlInfo& gl, Scene& scene, AccelKind 
   s.tiles_per_pass = renderer.tiles_per_pass();
   const auto start = Clock::now();
   auto over_budget = [&] {
-    return (budget.seconds > 0.0 && since(start) >= budget.seconds) || (budget.stop && budget.stop->load());
+    return (budget.seconds > 0.0 && seconds_since(start) >= budget.seconds) || (budget.stop && budget.stop->load());
   };
   auto hits = [&] { return renderer.counters().rays_hit - base_hits; };
   // While passes are quick, the clock is read once per pass (reading the counters waits
@@ -91,7 +89,7 @@ RenderMeasurement measure_render(const gpu::GlInfo& gl, Scene& scene, AccelKind 
       ++s.tiles;
       if (slow) {
         glFinish();
-        s.seconds = since(start);
+        s.seconds = seconds_since(start);
         s.rays_hit = hits();
         if (on_sample) on_sample(s);
         if (over_budget()) {
@@ -104,14 +102,14 @@ RenderMeasurement measure_render(const gpu::GlInfo& gl, Scene& scene, AccelKind 
       s.tiles = 0;
       s.passes = renderer.samples();
       s.rays_hit = s.rays_hit_full_passes = hits();
-      slow = budget.seconds > 0.0 && since(pass_start) > 1.0;
+      slow = budget.seconds > 0.0 && seconds_since(pass_start) > 1.0;
     }
-    s.seconds = since(start);
+    s.seconds = seconds_since(start);
     if (on_sample) on_sample(s);
     if (over_budget()) stopped = true;
   }
   glFinish();
-  s.seconds = since(start);
+  s.seconds = seconds_since(start);
   m.counters = renderer.counters();
   m.counters.rays -= base_rays;
   m.counters.rays_hit -= base_hits;

@@ -82,13 +82,9 @@ Scene load_scene_with_model(const fs::path& base, const fs::path& model) {
   if (!fs::is_regular_file(model, ec)) {
     throw Error(model.string(), "model not found (scripts/get-assets.sh brings and makes the benchmark's models)");
   }
-  std::ifstream in(base, std::ios::binary);
-  if (!in) throw Error(base.string(), "cannot open scene file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
   nlohmann::ordered_json j;
   try {
-    j = nlohmann::ordered_json::parse(ss.str(), nullptr, true, true);
+    j = nlohmann::ordered_json::parse(read_scene_text(base), nullptr, true, true);
   } catch (const nlohmann::json::exception& e) {
     throw Error(base.string(), fmt::format("invalid JSON: {}", e.what()));
   }

@@ -13,14 +13,13 @@
 #include "bench/report.h"
 #include "bench/runner.h"
 #include "bench/scenes.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "gpu/context.h"
 
 namespace ot::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 double num(std::uint64_t v) { return static_cast<double>(v); }
 
 }  // namespace
@@ -79,7 +78,7 @@ SweepResults run_sweep(const SweepOptions& o, const std::atomic<bool>& stop, con
   auto save = [&] {
     results.machine.finished = local_time_iso();
     results.machine.load_end = load_average();
-    results.wall_seconds = since(start);
+    results.wall_seconds = seconds_since(start);
     write_sweep_reports(o.out, results);
   };
 

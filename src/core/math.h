@@ -26,7 +26,6 @@ inline bool degenerate_triangle(vec3 a, vec3 b, vec3 c) {
   const float area = 0.5f * glm::length(glm::cross(b - a, c - a));
   return !(finite(a) && finite(b) && finite(c) && std::isfinite(area) && area > 0.0f);
 }
-inline float min_component(vec3 v) { return std::min(v.x, std::min(v.y, v.z)); }
 
 // Axis-aligned box; an empty box has min > max.
 struct Aabb {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file.h"
 
 namespace ot::gpu {
 namespace {
@@ -50,11 +51,8 @@ std::string_view shader_text(std::string_view name) {
     static std::map<std::string, std::string, std::less<>> cache;
     if (auto it = cache.find(name); it != cache.end()) return it->second;
     std::filesystem::path path = std::filesystem::path(dir) / name;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path.string(), "cannot read shader file (OCTRACE_SHADER_DIR is set)");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return cache.emplace(std::string(name), ss.str()).first->second;
+    std::string text = read_whole_file(path, "cannot read shader file (OCTRACE_SHADER_DIR is set)");
+    return cache.emplace(std::string(name), std::move(text)).first->second;
   }
   for (const EmbeddedShader& s : embedded_shaders()) {
     if (name == s.name) return s.text;

@@ -58,23 +58,11 @@ void write_png(const std::filesystem::path& tmp, const Image& image, const std::
 }  // namespace
 
 ToneMap parse_tonemap(std::string_view name) {
-  if (name == "clamp") return ToneMap::Clamp;
-  if (name == "aces") return ToneMap::Aces;
-  if (name == "reinhard") return ToneMap::Reinhard;
-  throw Error("--tonemap", fmt::format("unknown tone mapping \"{}\" (expected clamp, aces or reinhard)", name));
+  if (auto t = kToneMapNames.find(name)) return *t;
+  throw Error("--tonemap", fmt::format("unknown tone mapping \"{}\" (expected {})", name, kToneMapNames.list()));
 }
 
-std::string_view tonemap_name(ToneMap t) {
-  switch (t) {
-    case ToneMap::Clamp:
-      return "clamp";
-    case ToneMap::Aces:
-      return "aces";
-    case ToneMap::Reinhard:
-      return "reinhard";
-  }
-  return "clamp";
-}
+std::string_view tonemap_name(ToneMap t) { return kToneMapNames.name(t); }
 
 vec3 tonemap(vec3 c, ToneMap curve, float exposure_ev) {
   c *= std::exp2(exposure_ev);

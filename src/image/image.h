@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/names.h"
 
 namespace ot {
 
@@ -22,6 +23,7 @@ struct Image {
 };
 
 enum class ToneMap { Clamp, Aces, Reinhard };
+inline constexpr NameTable<ToneMap, 3> kToneMapNames{{"clamp", "aces", "reinhard"}};
 ToneMap parse_tonemap(std::string_view name);  // throws ot::Error
 std::string_view tonemap_name(ToneMap t);
 

@@ -10,17 +10,15 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "gpu/context.h"
 #include "render/checkpoint.h"
 #include "scene/scene.h"
 
 namespace ot {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Writes every output even when one fails (the checkpoint first: it loses nothing), then
 // throws the first failure.
@@ -136,7 +134,7 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   glFinish();
 
   RenderReport report;
-  report.setup_seconds = since(setup_start);
+  report.setup_seconds = seconds_since(setup_start);
   report.width = scene.render.width;
   report.height = scene.render.height;
   report.renderer = context.info().renderer;
@@ -148,10 +146,11 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   while (renderer.samples() < scene.render.spp && !stop.load()) {
     renderer.render_pass();
     if (progress)
-      progress(renderer.samples(), scene.render.spp, resumed_seconds + since(start), renderer.counters().rays_hit);
+      progress(renderer.samples(), scene.render.spp, resumed_seconds + seconds_since(start),
+               renderer.counters().rays_hit);
   }
   glFinish();
-  report.seconds = resumed_seconds + since(start);
+  report.seconds = resumed_seconds + seconds_since(start);
   report.interrupted = renderer.samples() < scene.render.spp;
   report.spp = renderer.samples();
   report.counters = renderer.counters();
@@ -198,11 +197,7 @@ void write_stats_json(const std::filesystem::path& file, const RenderReport& r) 
   j["accel_height"] = r.accel.height;
   j["accel_root_list"] = r.accel.root_list;
   j["skipped_degenerate"] = r.accel.skipped_degenerate;
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) throw Error(file.string(), "cannot write statistics");
-  });
+  write_text_atomically(file, j.dump(2) + "\n", "cannot write statistics");
 }
 
 }  // namespace ot

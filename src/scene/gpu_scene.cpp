@@ -35,7 +35,8 @@ void write_triangle(GpuScene& gpu, const WorldTriangle& t, std::size_t i) {
     gpu.triangles[i].flags |= OT_TRI_HAS_NORMALS;
 }
 
-float luminance(vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+// Luminance as the shaders weigh lights (sampling.glsl).
+float luminance(vec3 c) { return glsl::Functions{}.luminance(c); }
 
 void build_lights(GpuScene& gpu) {
   gpu.lights.clear();

@@ -34,6 +34,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "core/file.h"
 #include "core/sanitizer.h"
 #include "scene/mesh.h"
 
@@ -51,13 +52,7 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::string read_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string(), "cannot open mesh file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_file(const std::filesystem::path& file) { return read_whole_file(file, "cannot open mesh file"); }
 
 }  // namespace
 

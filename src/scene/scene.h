@@ -10,11 +10,17 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/names.h"
 #include "scene/mesh.h"
+#include "shaders/layout.h"
 
 namespace ot {
 
-enum class MaterialType : std::uint32_t { Diffuse = 0, Mirror = 1, Glass = 2 };
+// The values are the shaders' OT_MAT_* (a material's type goes to the GPU as it is).
+enum class MaterialType : std::uint32_t { Diffuse = OT_MAT_DIFFUSE, Mirror = OT_MAT_MIRROR, Glass = OT_MAT_GLASS };
+static_assert(OT_MAT_DIFFUSE == 0u && OT_MAT_MIRROR == 1u && OT_MAT_GLASS == 2u,
+              "kMaterialTypeNames is indexed by type");
+inline constexpr NameTable<MaterialType, 3> kMaterialTypeNames{{"diffuse", "mirror", "glass"}};
 
 struct Material {
   std::string name;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file.h"
 #include "scene/scene.h"
 
 namespace ot {
@@ -255,14 +256,10 @@ Material read_material(const Reader& r, const json& j, const std::string& name) 
   m.name = name;
   if (const json* t = r.find(j, "type")) {
     const std::string& type = r.text(*t, p + ".type");
-    if (type == "diffuse")
-      m.type = MaterialType::Diffuse;
-    else if (type == "mirror")
-      m.type = MaterialType::Mirror;
-    else if (type == "glass")
-      m.type = MaterialType::Glass;
+    if (auto known = kMaterialTypeNames.find(type))
+      m.type = *known;
     else
-      r.fail(p + ".type", fmt::format("unknown material type \"{}\" (expected diffuse, mirror or glass)", type));
+      r.fail(p + ".type", fmt::format("unknown material type \"{}\" (expected {})", type, kMaterialTypeNames.list()));
   }
   if (m.type == MaterialType::Glass) m.albedo = vec3(1.0f);
   if (const json* a = r.find(j, "albedo")) m.albedo = r.vector(*a, p + ".albedo", 0.0, 1.0);
@@ -426,17 +423,9 @@ std::string read_scene_text(const std::filesystem::path& file) {
   if (std::filesystem::is_directory(status)) throw Error(file.string(), "is a directory, not a scene file");
   if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
     throw Error(file.string(), "is not a regular file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file.string(), "cannot open scene file");
-  const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (!ec && size > kMaxSceneFileBytes) {
-    throw Error(file.string(),
-                fmt::format("is {} MiB; a scene file is at most {} MiB (meshes go in files of their own)", size >> 20,
-                            kMaxSceneFileBytes >> 20));
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const std::string too_big =
+      fmt::format("a scene file is at most {} MiB (meshes go in files of their own)", kMaxSceneFileBytes >> 20);
+  return read_whole_file(file, "cannot open scene file", {kMaxSceneFileBytes, too_big});
 }
 
 Scene load_scene(const std::filesystem::path& file) { return parse_scene(read_scene_text(file), file); }

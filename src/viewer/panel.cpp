@@ -32,10 +32,6 @@ bool drag3(const char* label, vec3& v, float speed, float min = -FLT_MAX, float 
   return ImGui::DragFloat3(label, &v.x, speed, min, max, "%.3f");
 }
 
-const char* const kAccelNames[] = {"none", "octree", "bvh"};
-const char* const kToneMapNames[] = {"clamp", "aces", "reinhard"};
-const char* const kMaterialNames[] = {"diffuse", "mirror", "glass"};
-
 void stats_section(const PanelInfo& info, const ViewState& w) {
   const float progress = w.target_spp > 0 ? std::min(1.0f, static_cast<float>(info.samples) / w.target_spp) : 1.0f;
   const std::string spp = fmt::format("{} / {} spp{}", info.samples, w.target_spp, info.converged ? ", done" : "");
@@ -57,11 +53,11 @@ void stats_section(const PanelInfo& info, const ViewState& w) {
 
 void render_section(ViewState& w, PanelActions& actions) {
   int accel = static_cast<int>(w.accel);
-  if (ImGui::Combo("accelerator", &accel, kAccelNames, 3)) w.accel = static_cast<AccelKind>(accel);
+  if (ImGui::Combo("accelerator", &accel, kAccelNames.names.data(), 3)) w.accel = static_cast<AccelKind>(accel);
   ImGui::SliderInt("max depth", &w.max_depth, 0, 64, "%d", ImGuiSliderFlags_AlwaysClamp);
   if (ImGui::InputInt("target spp", &w.target_spp, 16, 256)) w.target_spp = std::clamp(w.target_spp, 1, 1 << 24);
   int curve = static_cast<int>(w.tonemap);
-  if (ImGui::Combo("tone mapping", &curve, kToneMapNames, 3)) w.tonemap = static_cast<ToneMap>(curve);
+  if (ImGui::Combo("tone mapping", &curve, kToneMapNames.names.data(), 3)) w.tonemap = static_cast<ToneMap>(curve);
   ImGui::SliderFloat("exposure", &w.exposure, -10.0f, 10.0f, "%.2f EV", ImGuiSliderFlags_AlwaysClamp);
   ImGui::SliderFloat("field of view", &w.camera.fov_y, 5.0f, 150.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
   drag3("background", w.background, 0.01f, 0.0f, 1e6f);
@@ -133,7 +129,7 @@ void materials_section(ViewState& w) {
     ImGui::PushID(static_cast<int>(i));
     if (ImGui::TreeNodeEx("material", open, "%s", m.name.c_str())) {
       int type = static_cast<int>(m.type);
-      if (ImGui::Combo("type", &type, kMaterialNames, 3)) m.type = static_cast<MaterialType>(type);
+      if (ImGui::Combo("type", &type, kMaterialTypeNames.names.data(), 3)) m.type = static_cast<MaterialType>(type);
       ImGui::ColorEdit3("albedo", &m.albedo.x, ImGuiColorEditFlags_Float);
       drag3("emission", m.emission, 0.05f, 0.0f, 1e6f);
       ImGui::BeginDisabled(m.type != MaterialType::Glass);
