@@ -194,5 +194,46 @@ TEST(RayWork, ShadowRaysStopAtTheFirstOccluder) {
   }
 }
 
+// The BVH's order and culling, pinned by its work: a quad at z = 0 (a leaf of 2 triangles)
+// below 8 quads at z = 1 ... 1.07 (a leaf of 16: splitting them saves nothing). A ray up
+// the z axis must visit the root, the near leaf (2 tests, a hit at t = 1), then pop the
+// far leaf and skip it: its entry distance is beyond the hit. A ray down the axis meets
+// the 16 first and skips the 2. Visiting the farther child first, or not skipping a node
+// that starts beyond the closest hit, tests all 18 triangles.
+TEST(BvhWork, NearerChildFirstAndFartherNodesSkipped) {
+  std::string objects = R"({"type": "quad", "origin": [-1, -1, 0], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0],
+    "material": "plain"})";
+  for (int k = 0; k < 8; ++k) {
+    objects += fmt::format(R"(, {{"type": "quad", "origin": [-1, -1, {}], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0],
+      "material": "plain"}})",
+                           1.0 + 0.01 * k);
+  }
+  GpuScene gpu = build_gpu_scene(test::scene_from_json(
+      R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "materials": {"plain": {}}, "objects": [)" +
+      objects + "]}"));
+  ASSERT_EQ(gpu.prim_count(), 18u);
+  AccelParams params;
+  params.bvh.leaf_size = 16;
+  Accel bvh = build_accel(AccelKind::Bvh, gpu, params);
+  ASSERT_EQ(bvh.stats.nodes, 3u) << "the premise: a root over a leaf of 2 and a leaf of 16";
+  CpuTracer tracer(gpu, bvh);
+  const struct {
+    const char* name;
+    float z, dir, hit_t;
+    std::uint64_t tests;  // the nearer leaf's triangles, and no more
+  } cases[] = {{"up", -1.0f, 1.0f, 1.0f, 2u}, {"down", 3.0f, -1.0f, 3.0f - 1.07f, 16u}};
+  for (const auto& c : cases) {
+    for (int i = 0; i < 25; ++i) {
+      const vec3 origin(-0.8f + 0.4f * static_cast<float>(i % 5), -0.8f + 0.4f * static_cast<float>(i / 5), c.z);
+      RayWork w;
+      gpu::HitRecord hit = tracer.closest({origin, 0.0f, vec3(0.0f, 0.0f, c.dir), kInf}, &w);
+      ASSERT_NE(hit.prim, OT_NO_PRIM) << c.name << " ray " << i;
+      EXPECT_NEAR(hit.t, c.hit_t, 1e-5f) << c.name << " ray " << i;
+      EXPECT_LE(w.tests(), c.tests) << c.name << " ray " << i << ": the farther leaf was tested";
+      EXPECT_LE(w.steps(), 3u) << c.name << " ray " << i << ": root, nearer leaf, farther leaf popped and skipped";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ot

@@ -87,6 +87,32 @@ TEST(SceneJson, UnknownFieldNamesLineAndPath) {
   EXPECT_NE(msg.find("inline-test.json:3: render.sppp: unknown field"), std::string::npos) << msg;
 }
 
+// Every object of the format refuses a field it does not know, with the field's path:
+// camera, render, a material, each object type and a mesh's transform.
+TEST(SceneJson, UnknownFieldAtEveryLevel) {
+  const std::string sphere = R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m")";
+  const std::string quad = R"({"type": "quad", "origin": [0, 0, 0], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0], )"
+                           R"("material": "m")";
+  const std::string mesh = R"({"type": "mesh", "file": "nothing.obj", "material": "m")";
+  const std::string materials = R"("materials": {"m": {}})";
+  const struct {
+    std::string json, path;
+  } cases[] = {
+      {R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0], "zoom": 2}})", "camera.zoom"},
+      {"{" + kCam + R"(, "render": {"spp": 4, "sppp": 4}})", "render.sppp"},
+      {"{" + kCam + R"(, "materials": {"m": {"type": "diffuse", "roughness": 0.5}}})", "materials.m.roughness"},
+      {"{" + kCam + ", " + materials + R"(, "objects": [)" + sphere + R"(, "mass": 1}]})", "objects[0].mass"},
+      {"{" + kCam + ", " + materials + R"(, "objects": [)" + quad + R"(, "mass": 1}]})", "objects[0].mass"},
+      {"{" + kCam + ", " + materials + R"(, "objects": [)" + mesh + R"(, "mass": 1}]})", "objects[0].mass"},
+      {"{" + kCam + ", " + materials + R"(, "objects": [)" + mesh + R"(, "transform": {"shear": 1}}]})",
+       "objects[0].transform.shear"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = error_of(c.json);
+    EXPECT_NE(msg.find(c.path + ": unknown field"), std::string::npos) << c.path << ": " << msg;
+  }
+}
+
 // A name from the file with control characters in it (JSON allows "\n" in keys and
 // strings; the scene fuzzer found one) is escaped: the error stays one line.
 TEST(SceneJson, NamesWithControlCharactersStayOnOneLine) {
