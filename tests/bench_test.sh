@@ -21,6 +21,16 @@ expect_error "sweep flag without sweep" "needs --sweep-octree" "$O" bench --dept
 expect_error "rounds out of range" "--rounds: Value 0 not in range" "$O" bench --rounds 0 --no-plots
 expect_error "flag the sweep does not take" "does not apply" "$O" bench --sweep-octree --accels bvh --no-plots
 expect_error "unwritable output" "cannot create the output folder" "$O" bench --out /proc/no/such --no-plots
+# A bench that could measure no scene (here: its one scene's model is missing) says why
+# and exits 1, after writing the reports of what it tried.
+cat > "$T/no-model.json" << 'JSON'
+{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "materials": {"m": {}},
+ "objects": [{"type": "mesh", "file": "no-such-model.obj", "material": "m"}]}
+JSON
+expect_error "nothing measured" "bench measured no scene (its reports are in $T/nothing); the first failure: " \
+  "$O" bench --quick --quiet --scenes "$T/no-model.json" --no-scaling --no-plots --out "$T/nothing"
+grep -q "no-such-model.obj" "$T/err" || fail "nothing measured: the error does not name the missing model: $(cat "$T/err")"
+[ -f "$T/nothing/table.md" ] || fail "nothing measured: no table.md written"
 
 start=$(date +%s)
 "$O" bench --quick --out "$T/q" > "$T/q.md" 2> "$T/q.err" || fail "bench --quick exited $?: $(tail -3 "$T/q.err")"

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "bench/bench.h"
 #include "bench/extrapolate.h"
 #include "bench/report.h"
 #include "bench/runner.h"
@@ -292,6 +293,20 @@ TEST(BenchScenes, ModelReplacedInABaseScene) {
   EXPECT_EQ(model_triangles(s), 1508u);
   EXPECT_GT(s.triangles().size(), 1508u);  // the box is still there
   EXPECT_THROW(load_scene_with_model(dir / "cornell-bunny.json", "/nonexistent/model.obj"), Error);
+}
+
+TEST(BenchReport, NothingMeasuredNamesTheFirstFailure) {
+  BenchResults r;
+  EXPECT_EQ(nothing_measured(r), "no run was made");
+  RunRecord failed;
+  failed.status = "failed";
+  failed.note = "bunny.obj: model not found";
+  r.runs = {failed, failed};
+  EXPECT_EQ(nothing_measured(r), "bunny.obj: model not found");
+  RaycastRecord cast;
+  cast.status = "measured";
+  r.raycast = {cast};
+  EXPECT_EQ(nothing_measured(r), "");
 }
 
 }  // namespace

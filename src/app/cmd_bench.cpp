@@ -264,6 +264,10 @@ std::function<int()> add_bench_command(CLI::App& c) {
       for (const auto& png : bench::draw_plots(o.out, python)) std::fprintf(stderr, "bench: wrote %s\n", png.c_str());
     }
     if (!f->quiet) std::printf("%s", bench::bench_markdown(r).c_str());
+    // Its reports are written, but a bench that measured nothing failed.
+    if (const std::string why = bench::nothing_measured(r); !why.empty() && !stop.load())
+      throw Error(
+          fmt::format("bench measured no scene (its reports are in {}); the first failure: {}", o.out.string(), why));
     std::fprintf(stderr, "bench: wrote %s/{bench.json,table.md,runs.csv,raycast.csv,scaling.csv} in %s\n",
                  o.out.string().c_str(), format_duration(r.wall_seconds).c_str());
     return stop.load() ? 130 : 0;

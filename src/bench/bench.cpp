@@ -416,38 +416,8 @@ std::vector<AccelKind> accelerated_first(std::vector<AccelKind> accels) {
   return accels;
 }
 
-}  // namespace
-
-void apply_quick(BenchOptions& o) {
-  o.quick = true;
-  o.width = o.height = 64;
-  o.spp = 8;
-  o.budget_seconds = 4.0;
-  o.scaling_budget_seconds = 2.0;
-  o.diffuse_rays = 1 << 14;
-  o.repeats = 1;
-  o.brute_tests = 2e7;
-}
-
-BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, const BenchProgressFn& progress) {
-  const auto bench_start = Clock::now();
-  const std::filesystem::path scene_dir = find_scene_dir(o.scene_dir);
-  prepare_out_dir(o.out);
-  std::vector<BenchScene> scenes;
-  for (const std::string& s : o.scenes.empty() ? thesis_scene_names() : o.scenes)
-    scenes.push_back(resolve_scene(s, scene_dir));
-  std::vector<AccelKind> scaling_accels;
-  for (AccelKind k : o.accels) {
-    if (k != AccelKind::None) scaling_accels.push_back(k);
-  }
-  const bool scaling = o.scaling && !scaling_accels.empty();
-
-  gpu::HeadlessContext context;
-  const gpu::GlInfo& gl = context.info();
-  BenchResults results;
-  results.machine = query_machine(context);
-  results.octrace_version = o.version;
-  BenchSettings& st = results.settings;
+BenchSettings settings_of(const BenchOptions& o) {
+  BenchSettings st;
   st.quick = o.quick;
   st.width = o.width;
   st.height = o.height;
@@ -463,160 +433,268 @@ BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, con
                                  o.params.octree.max_depth, o.params.octree.root_list);
   st.bvh_params = fmt::format("leaf {}, bins {}", o.params.bvh.leaf_size, o.params.bvh.bins);
   st.command = o.command;
-#if OCTRACE_HAVE_EMBREE
-  results.embree = o.embree ? "Embree " + EmbreeReference::version() : "disabled (--no-embree)";
-  results.embree_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-#else
-  results.embree = "absent: octrace was built without Embree (libembree-dev not found by CMake)";
-#endif
+  return st;
+}
 
-  const int steps_total =
-      static_cast<int>(scenes.size() * (o.accels.size() * static_cast<std::size_t>(o.rounds) + (o.raycast ? 1 : 0)) +
-                       (scaling ? scaling_meshes().size() : 0));
-  Steps steps(steps_total, progress);
-  auto save = [&] {
+std::vector<AccelKind> scaling_accels_of(const BenchOptions& o) {
+  std::vector<AccelKind> accels;
+  for (AccelKind k : o.accels) {
+    if (k != AccelKind::None) accels.push_back(k);
+  }
+  return accels;
+}
+
+// One benchmark: its options, scenes, OpenGL context, progress and results; the phases
+// below (the table, its ray casting, the scaling series) fill it one after another.
+struct BenchSession {
+  const BenchOptions& o;
+  const std::atomic<bool>& stop;
+  Clock::time_point start = Clock::now();
+  std::filesystem::path scene_dir;
+  std::vector<BenchScene> scenes;
+  std::vector<AccelKind> scaling_accels;
+  bool scaling = false;
+  gpu::HeadlessContext context;
+  BenchResults results;
+  Steps steps;
+  std::vector<TableScene> table;
+
+  BenchSession(const BenchOptions& options, const std::atomic<bool>& stop_flag, const BenchProgressFn& progress)
+      : o(options),
+        stop(stop_flag),
+        scene_dir(find_scene_dir(o.scene_dir)),
+        scenes(resolve_scenes(o, scene_dir)),
+        scaling_accels(scaling_accels_of(o)),
+        scaling(o.scaling && !scaling_accels.empty()),
+        steps(step_count(o, scenes.size(), scaling), progress) {
+    results.machine = query_machine(context);
+    results.octrace_version = o.version;
+    results.settings = settings_of(o);
+#if OCTRACE_HAVE_EMBREE
+    results.embree = o.embree ? "Embree " + EmbreeReference::version() : "disabled (--no-embree)";
+    results.embree_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+#else
+    results.embree = "absent: octrace was built without Embree (libembree-dev not found by CMake)";
+#endif
+  }
+  const gpu::GlInfo& gl() const { return context.info(); }
+
+  // The reports as they stand: rewritten after every step.
+  void save() {
     results.machine.finished = local_time_iso();
     results.machine.load_end = load_average();
-    results.wall_seconds = seconds_since(bench_start);
+    results.wall_seconds = seconds_since(start);
     write_bench_reports(o.out, results);
-  };
-
-  // The table: every scene with every accelerator, `rounds` times over (all scenes in
-  // each round, so that a spell of other work on the machine falls on one round of each
-  // rather than on all rounds of one scene); each run keeps its fastest round.
-  std::vector<TableScene> table;
-  for (const BenchScene& bs : scenes) {
-    if (stop.load()) break;
-    table.push_back(load_table_scene(bs, o));
   }
-  for (int round = 0; round < o.rounds && !stop.load(); ++round) {
+
+private:
+  static std::vector<BenchScene> resolve_scenes(const BenchOptions& o, const std::filesystem::path& dir) {
+    prepare_out_dir(o.out);
+    std::vector<BenchScene> out;
+    for (const std::string& s : o.scenes.empty() ? thesis_scene_names() : o.scenes)
+      out.push_back(resolve_scene(s, dir));
+    return out;
+  }
+  static int step_count(const BenchOptions& o, std::size_t scenes, bool scaling) {
+    return static_cast<int>(scenes * (o.accels.size() * static_cast<std::size_t>(o.rounds) + (o.raycast ? 1 : 0)) +
+                            (scaling ? scaling_meshes().size() : 0));
+  }
+};
+
+// One run of the table: a scene with an accelerator, in one round.
+Outcome measure_table_run(BenchSession& s, TableScene& ts, AccelKind kind) {
+  Outcome outcome;
+  if (!ts.scene) {
+    outcome.error = ts.load_error;
+  } else if (s.stop.load()) {
+    outcome.error = "not run: the benchmark was interrupted";
+  } else {
+    RenderBudget budget{s.o.spp, s.o.budget_seconds, 256, &s.stop};
+    try {
+      outcome.m = measure_render(s.gl(), *ts.scene, kind, s.o.params, budget, sample_progress(s.steps, budget));
+      outcome.interrupted = s.stop.load();
+    } catch (const Error& e) {
+      outcome.error = e.what();
+    }
+  }
+  return outcome;
+}
+
+// The table: every scene with every accelerator, `rounds` times over (all scenes in each
+// round, so that a spell of other work on the machine falls on one round of each rather
+// than on all rounds of one scene); each run keeps its fastest round.
+void run_table(BenchSession& s) {
+  const BenchOptions& o = s.o;
+  for (const BenchScene& bs : s.scenes) {
+    if (s.stop.load()) break;
+    s.table.push_back(load_table_scene(bs, o));
+  }
+  for (int round = 0; round < o.rounds && !s.stop.load(); ++round) {
     const std::string of_rounds = o.rounds > 1 ? fmt::format(" (round {} of {})", round + 1, o.rounds) : "";
-    for (TableScene& ts : table) {
+    for (TableScene& ts : s.table) {
       for (AccelKind kind : accelerated_first(o.accels)) {
         const std::size_t i =
             static_cast<std::size_t>(std::find(o.accels.begin(), o.accels.end(), kind) - o.accels.begin());
-        steps.begin(fmt::format("{} {}{}", ts.bench.name, accel_str(kind), of_rounds));
-        Outcome outcome;
-        if (!ts.scene) {
-          outcome.error = ts.load_error;
-        } else if (stop.load()) {
-          outcome.error = "not run: the benchmark was interrupted";
-        } else {
-          RenderBudget budget{o.spp, o.budget_seconds, 256, &stop};
-          try {
-            outcome.m = measure_render(gl, *ts.scene, kind, o.params, budget, sample_progress(steps, budget));
-            outcome.interrupted = stop.load();
-          } catch (const Error& e) {
-            outcome.error = e.what();
-          }
-        }
-        keep_faster(ts.outcomes[i], std::move(outcome));
-        steps.end();
+        s.steps.begin(fmt::format("{} {}{}", ts.bench.name, accel_str(kind), of_rounds));
+        keep_faster(ts.outcomes[i], measure_table_run(s, ts, kind));
+        s.steps.end();
       }
       // The reports always hold every scene measured so far, each with its best rounds.
       ts.finished = ts.records;
       finish_scene_records(ts.finished, ts.outcomes);
-      results.runs.clear();
-      for (const TableScene& t : table) results.runs.insert(results.runs.end(), t.finished.begin(), t.finished.end());
-      save();
+      s.results.runs.clear();
+      for (const TableScene& t : s.table)
+        s.results.runs.insert(s.results.runs.end(), t.finished.begin(), t.finished.end());
+      s.save();
     }
   }
-  for (TableScene& ts : table) {
-    if (!o.raycast) break;
-    steps.begin("raycast " + ts.bench.name);
-    if (ts.scene && !stop.load()) {
-      GpuScene gpu = build_gpu_scene(*ts.scene);
-      raycast_scene("table", ts.bench.name, *ts.scene, gpu, o.accels, o, gl, results.raycast,
-                    [&](double f, double rate, const std::string& what) { steps.update(f, rate, what); });
-    }
-    steps.end();
-    save();
-  }
+}
 
-  if (scaling) {
+// Ray casting alone, on the table's scenes.
+void raycast_table(BenchSession& s) {
+  if (!s.o.raycast) return;
+  for (TableScene& ts : s.table) {
+    s.steps.begin("raycast " + ts.bench.name);
+    if (ts.scene && !s.stop.load()) {
+      GpuScene gpu = build_gpu_scene(*ts.scene);
+      raycast_scene("table", ts.bench.name, *ts.scene, gpu, s.o.accels, s.o, s.gl(), s.results.raycast,
+                    [&](double f, double rate, const std::string& what) { s.steps.update(f, rate, what); });
+    }
+    s.steps.end();
+    s.save();
+  }
+}
+
+// One scaling point: path tracing the scene with one accelerator, its build and GPU bytes.
+void measure_scaling_point(BenchSession& s, Scene& scene, const GpuScene& gpu, AccelKind kind,
+                           const std::function<void(double, double)>& update, ScalingRecord& r) {
+  const BenchOptions& o = s.o;
+  RenderBudget budget{o.spp, o.scaling_budget_seconds, 256, &s.stop};
+  try {
+    RenderMeasurement m = measure_render(s.gl(), scene, kind, o.params, budget, [&](const RenderSample& sample) {
+      update(std::min(1.0, sample.seconds / std::max(1e-9, budget.seconds)), rays_per_second(sample));
+    });
+    const double tris = num(m.triangles);
+    r.scene_triangles = tris;
+    // A second build, for the build time (the faster of the two) and for the GPU bytes of
+    // the scene alone: geometry, normals, materials, lights and the accelerator, without
+    // the image's accumulation buffer.
+    const Accel accel = build_accel(kind, gpu, o.params);
+    const RayCaster scene_buffers(s.gl(), gpu, accel);
+    r.status = "measured";
+    r.build_seconds = std::min(m.accel.build_seconds, accel.stats.build_seconds);
+    r.nodes = num(m.accel.nodes);
+    r.height_levels = m.accel.height;
+    r.accel_bytes = num(m.accel.bytes);
+    r.bytes_per_triangle = r.accel_bytes / tris;
+    r.gpu_bytes = num(scene_buffers.gpu_bytes());
+    r.gpu_bytes_per_triangle = r.gpu_bytes / tris;
+    r.passes_done = passes_done(m.sample);
+    r.render_seconds = m.sample.seconds;
+    r.rays_per_second = rays_per_second(m.sample);
+    r.note = fmt::format("{:.4g} spp at {}x{} in {:.1f} s", r.passes_done, o.width, o.height, r.render_seconds);
+  } catch (const Error& e) {
+    r.status = "failed";
+    r.note = e.what();
+  }
+}
+
+// Ray casting the scaling scene; its rates go into the scaling points of its accelerators.
+void raycast_scaling(BenchSession& s, const ScalingMesh& mesh, const Scene& scene, const GpuScene& gpu,
+                     std::vector<ScalingRecord>& rows) {
+  const std::size_t before = s.results.raycast.size();
+  raycast_scene(
+      "scaling", mesh.name, scene, gpu, s.scaling_accels, s.o, s.gl(), s.results.raycast,
+      [&](double f, double rate, const std::string& what) { s.steps.update(0.6 + 0.4 * f, rate, "raycast " + what); });
+  for (std::size_t k = before; k < s.results.raycast.size(); ++k) {
+    const RaycastRecord& c = s.results.raycast[k];
+    for (ScalingRecord& r : rows) {
+      if (r.accel != c.tracer || c.status != "measured") continue;
+      (c.rays == "primary" ? r.primary_rays_per_second : r.diffuse_rays_per_second) = c.rays_per_second;
+    }
+  }
+}
+
+// One mesh of the scaling series, with every accelerator.
+void run_scaling_mesh(BenchSession& s, const ScalingMesh& mesh) {
+  const BenchOptions& o = s.o;
+  s.steps.begin("scaling " + mesh.name);
+  const std::filesystem::path model = asset_dir(s.scene_dir) / mesh.model;
+  std::vector<ScalingRecord> rows(s.scaling_accels.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i].mesh = mesh.name;
+    rows[i].model_file = model.string();
+    rows[i].accel = accel_str(s.scaling_accels[i]);
+    rows[i].triangles = num(mesh.nominal_triangles);
+  }
+  try {
+    const auto t = Clock::now();
+    Scene scene = load_scene_with_model(s.scene_dir / ("cornell-" + mesh.base_scene + ".json"), model);
+    const double load_seconds = seconds_since(t);
+    scene.render.width = o.width;
+    scene.render.height = o.height;
+    scene.render.spp = o.spp;
+    if (o.max_depth >= 0) scene.render.max_depth = o.max_depth;
+    const double model_tris = num(model_triangles(scene));
+    const GpuScene gpu = build_gpu_scene(scene);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      rows[i].triangles = model_tris;
+      rows[i].load_seconds = load_seconds;
+      auto update = [&](double f, double rate) {
+        s.steps.update(0.6 * (static_cast<double>(i) + f) / rows.size(), rate, rows[i].accel);
+      };
+      measure_scaling_point(s, scene, gpu, s.scaling_accels[i], update, rows[i]);
+    }
+    if (o.raycast && !s.stop.load()) raycast_scaling(s, mesh, scene, gpu, rows);
+  } catch (const Error& e) {
+    for (ScalingRecord& r : rows) {
+      r.status = "failed";
+      r.note = e.what();
+    }
+  }
+  s.results.scaling.insert(s.results.scaling.end(), rows.begin(), rows.end());
+  s.steps.end();
+  s.save();
+}
+
+}  // namespace
+
+void apply_quick(BenchOptions& o) {
+  o.quick = true;
+  o.width = o.height = 64;
+  o.spp = 8;
+  o.budget_seconds = 4.0;
+  o.scaling_budget_seconds = 2.0;
+  o.diffuse_rays = 1 << 14;
+  o.repeats = 1;
+  o.brute_tests = 2e7;
+}
+
+std::string nothing_measured(const BenchResults& r) {
+  std::string first;
+  auto look = [&](const auto& records) {
+    for (const auto& rec : records) {
+      if (rec.status != "failed") return true;
+      if (first.empty()) first = rec.note;
+    }
+    return false;
+  };
+  if (look(r.runs) || look(r.raycast) || look(r.scaling)) return "";
+  return first.empty() ? "no run was made" : first;
+}
+
+BenchResults run_bench(const BenchOptions& o, const std::atomic<bool>& stop, const BenchProgressFn& progress) {
+  BenchSession session(o, stop, progress);
+  run_table(session);
+  raycast_table(session);
+  if (session.scaling) {
     for (const ScalingMesh& mesh : scaling_meshes()) {
       if (stop.load()) break;
-      steps.begin("scaling " + mesh.name);
-      const std::filesystem::path model = asset_dir(scene_dir) / mesh.model;
-      std::vector<ScalingRecord> rows(scaling_accels.size());
-      for (std::size_t i = 0; i < rows.size(); ++i) {
-        rows[i].mesh = mesh.name;
-        rows[i].model_file = model.string();
-        rows[i].accel = accel_str(scaling_accels[i]);
-        rows[i].triangles = num(mesh.nominal_triangles);
-      }
-      try {
-        const auto t = Clock::now();
-        Scene scene = load_scene_with_model(scene_dir / ("cornell-" + mesh.base_scene + ".json"), model);
-        const double load_seconds = seconds_since(t);
-        scene.render.width = o.width;
-        scene.render.height = o.height;
-        scene.render.spp = o.spp;
-        if (o.max_depth >= 0) scene.render.max_depth = o.max_depth;
-        const double model_tris = num(model_triangles(scene));
-        const GpuScene gpu = build_gpu_scene(scene);
-        for (std::size_t i = 0; i < rows.size(); ++i) {
-          ScalingRecord& r = rows[i];
-          r.triangles = model_tris;
-          r.load_seconds = load_seconds;
-          RenderBudget budget{o.spp, o.scaling_budget_seconds, 256, &stop};
-          try {
-            RenderMeasurement m =
-                measure_render(gl, scene, scaling_accels[i], o.params, budget, [&](const RenderSample& s) {
-                  double f = std::min(1.0, s.seconds / std::max(1e-9, budget.seconds));
-                  steps.update(0.6 * (static_cast<double>(i) + f) / rows.size(), rays_per_second(s), rows[i].accel);
-                });
-            const double tris = num(m.triangles);
-            r.scene_triangles = tris;
-            // A second build, for the build time (the faster of the two) and for the GPU
-            // bytes of the scene alone: geometry, normals, materials, lights and the
-            // accelerator, without the image's accumulation buffer.
-            const Accel accel = build_accel(scaling_accels[i], gpu, o.params);
-            const RayCaster scene_buffers(gl, gpu, accel);
-            r.status = "measured";
-            r.build_seconds = std::min(m.accel.build_seconds, accel.stats.build_seconds);
-            r.nodes = num(m.accel.nodes);
-            r.height_levels = m.accel.height;
-            r.accel_bytes = num(m.accel.bytes);
-            r.bytes_per_triangle = r.accel_bytes / tris;
-            r.gpu_bytes = num(scene_buffers.gpu_bytes());
-            r.gpu_bytes_per_triangle = r.gpu_bytes / tris;
-            r.passes_done = passes_done(m.sample);
-            r.render_seconds = m.sample.seconds;
-            r.rays_per_second = rays_per_second(m.sample);
-            r.note = fmt::format("{:.4g} spp at {}x{} in {:.1f} s", r.passes_done, o.width, o.height, r.render_seconds);
-          } catch (const Error& e) {
-            r.status = "failed";
-            r.note = e.what();
-          }
-        }
-        if (o.raycast && !stop.load()) {
-          const std::size_t before = results.raycast.size();
-          raycast_scene("scaling", mesh.name, scene, gpu, scaling_accels, o, gl, results.raycast,
-                        [&](double f, double rate, const std::string& what) {
-                          steps.update(0.6 + 0.4 * f, rate, "raycast " + what);
-                        });
-          for (std::size_t k = before; k < results.raycast.size(); ++k) {
-            const RaycastRecord& c = results.raycast[k];
-            for (ScalingRecord& r : rows) {
-              if (r.accel != c.tracer || c.status != "measured") continue;
-              (c.rays == "primary" ? r.primary_rays_per_second : r.diffuse_rays_per_second) = c.rays_per_second;
-            }
-          }
-        }
-      } catch (const Error& e) {
-        for (ScalingRecord& r : rows) {
-          r.status = "failed";
-          r.note = e.what();
-        }
-      }
-      results.scaling.insert(results.scaling.end(), rows.begin(), rows.end());
-      steps.end();
-      save();
+      run_scaling_mesh(session, mesh);
     }
   }
-  save();
-  return results;
+  session.save();
+  return std::move(session.results);
 }
 
 }  // namespace ot::bench

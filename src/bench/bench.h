@@ -51,6 +51,10 @@ using BenchProgressFn = std::function<void(const BenchProgress&)>;
 // Throws ot::Error for bad options or no OpenGL; problems of single runs are recorded.
 BenchResults run_bench(const BenchOptions& options, const std::atomic<bool>& stop, const BenchProgressFn& progress);
 
+// Why a finished benchmark measured nothing at all (every run, ray cast and scaling point
+// failed: the first failure's note, e.g. a missing model), or "" when it measured something.
+std::string nothing_measured(const BenchResults& results);
+
 // The octree parameter sweep (`octrace bench --sweep-octree`).
 struct SweepOptions {
   bool quick = false;
