@@ -1,7 +1,16 @@
 # octrace_bench: `octrace bench` -- Table 6.2 of the thesis, ray casting beside Embree, the
 # scaling series, the octree sweep. Embree (libembree-dev) is an optional outside reference.
+# plot_bench.py, the plotting script the bench runs, is embedded at build time.
+set(plot_cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp)
+add_custom_command(
+  OUTPUT ${plot_cpp}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/plot_bench.py -DOUTPUT=${plot_cpp}
+          -DHEADER=bench/plot.h -DNAMESPACE=ot::bench -DFUNCTION=plot_script
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plot_bench.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding plot_bench.py")
 octrace_layer(bench
-  SOURCES machine.cpp extrapolate.cpp scenes.cpp runner.cpp report.cpp plot.cpp bench.cpp sweep.cpp
+  SOURCES machine.cpp extrapolate.cpp scenes.cpp runner.cpp report.cpp plot.cpp bench.cpp sweep.cpp ${plot_cpp}
   PUBLIC octrace_render)
 find_package(embree 3 QUIET)
 if(embree_FOUND)

@@ -12,7 +12,7 @@ namespace ot::bench {
 // python3 on PATH. Throws ot::Error saying how to get one (or to pass --no-plots).
 std::string find_plot_python();
 
-// The script written as plot_bench.py.
+// The script written as plot_bench.py: src/bench/plot_bench.py, embedded at build time.
 const char* plot_script();
 
 // Writes plot_bench.py into `dir` and runs it there with `python`; it reads bench.json
