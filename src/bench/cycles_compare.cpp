@@ -9,7 +9,7 @@
 
 #include "bench/run_process.h"
 #include "bench/scenes.h"
-#include "core/atomic_file.h"
+#include "core/file.h"
 #include "core/error.h"
 #include "render/render_job.h"
 
@@ -137,8 +137,7 @@ CyclesResults run_cycles_compare(const CyclesOptions& o, const std::atomic<bool>
   fs::create_directories(s.work);
   check_blender(o, s.work);
   s.script = s.work / "cycles_scene.py";
-  write_atomically(s.script,
-                   [&](const fs::path& tmp) { std::ofstream(tmp, std::ios::binary) << cycles_scene_script(); });
+  write_text_atomically(s.script, cycles_scene_script());
   CyclesResults r;
   r.options = o;
   for (const std::string& name : o.scenes) {
@@ -208,12 +207,7 @@ void write_cycles_reports(const CyclesResults& r) {
   }
   for (const auto& [name, text] :
        {std::pair{"cycles.json", j.dump(2) + "\n"}, std::pair{"cycles.md", cycles_markdown(r)}}) {
-    const fs::path file = r.options.out / name;
-    write_atomically(file, [&](const fs::path& tmp) {
-      std::ofstream out(tmp);
-      out << text;
-      if (!out) throw Error(file.string(), "cannot write");
-    });
+    write_text_atomically(r.options.out / name, text);
   }
 }
 

@@ -63,6 +63,6 @@ std::string cycles_markdown(const CyclesResults& r);
 void write_cycles_reports(const CyclesResults& r);
 
 // The script that builds a scene for Cycles (src/bench/cycles_scene.py, embedded).
-std::string_view cycles_scene_script();
+const char* cycles_scene_script();
 
 }  // namespace ot::bench
