@@ -84,6 +84,7 @@ add_executable(octrace
   app/cmd_stats.cpp
   app/cmd_raycast.cpp
   app/cmd_merge.cpp
+  app/cmd_merge_status.cpp
   app/cmd_shaders.cpp
   app/cmd_bench.cpp
 )

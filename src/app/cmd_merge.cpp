@@ -1,10 +1,12 @@
 // octrace merge A.ckpt B.ckpt ... --out FILE: combines checkpoints of one scene rendered
 // with different seeds (on one machine or many) into the image of all their samples.
+// merge --status DIR reports how far a folder of checkpoints has got (cmd_merge_status.cpp).
 #include <fmt/format.h>
 
 #include <cmath>
 
 #include "app/commands.h"
+#include "app/merge_status.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/checkpoint.h"
@@ -18,18 +20,24 @@ struct MergeFlags {
   std::string checkpoint;
   std::string tonemap = "clamp";
   float exposure = 0.0f;
+  MergeStatusFlags status;
 };
 
 }  // namespace
 
 std::function<int()> add_merge_command(CLI::App& c) {
   auto f = std::make_shared<MergeFlags>();
-  c.add_option("checkpoints", f->inputs, "Checkpoints to combine (from octrace render)")->required();
-  c.add_option("--out,-o", f->out, "Output image (.png, .exr, .pfm)")->required();
+  c.add_option("checkpoints", f->inputs, "Checkpoints to combine (from octrace render)");
+  c.add_option("--out,-o", f->out, "Output image (.png, .exr, .pfm)");
   c.add_option("--checkpoint", f->checkpoint, "Also write the merged checkpoint here");
   c.add_option("--tonemap", f->tonemap, "PNG tone mapping: clamp, aces or reinhard")->capture_default_str();
   c.add_option("--exposure", f->exposure, "Exposure in EV stops (PNG)")->check(CLI::Range(-64.0, 64.0));
+  add_merge_status_flags(c, f->status);
   return [f] {
+    if (!f->status.dir.empty() && (!f->inputs.empty() || !f->out.empty()))
+      throw Error("--status", "lists a folder: give it no checkpoints and no --out");
+    if (!f->status.dir.empty()) return run_merge_status(f->status);
+    if (f->inputs.empty() || f->out.empty()) throw Error("merge", "needs checkpoints and --out (or --status DIR)");
     if (!std::isfinite(f->exposure)) throw Error("--exposure", "must be a finite number");  // CLI::Range passes NaN
     ToneMap tm = parse_tonemap(f->tonemap);
     if (!is_image_extension(f->out)) throw Error(f->out, "unknown image format (expected .png, .exr or .pfm)");
