@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package octrace needs to build, test, render and benchmark.
-# Usage: scripts/install-deps.sh        (as root, or with sudo available)
+# --slurm adds a one-node SLURM cluster's packages (scripts/slurm-local.sh).
+# Usage: scripts/install-deps.sh [--slurm]   (as root, or with sudo available)
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
@@ -12,10 +13,15 @@ packages=(
   glslang-tools
   libegl-mesa0 libgl1-mesa-dri mesa-utils
   xvfb xauth xdotool x11-utils imagemagick
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-numpy python3-yaml
   libembree-dev
   libopenmesh-apps
 )
+case "${1:-}" in
+  "") ;;
+  --slurm) packages+=(slurm-wlm munge iproute2) ;;
+  *) echo "install-deps: unknown argument $1" >&2; exit 2 ;;
+esac
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 missing=()

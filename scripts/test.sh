@@ -2,8 +2,9 @@
 # Installs what octrace needs, builds it, and runs every test: formatting, the release
 # suite (CPU tests, GPU tests on whatever EGL gives -- Mesa's llvmpipe on machines
 # without a GPU --, shader validation, the command line end to end and on bad input), then
-# the CPU-side suite again under AddressSanitizer + UndefinedBehaviorSanitizer, then a
-# short smoke run of every libFuzzer target.
+# the README's SLURM recipe on a one-node SLURM cluster on localhost (as root), then the
+# CPU-side suite again under AddressSanitizer + UndefinedBehaviorSanitizer, then a short
+# smoke run of every libFuzzer target.
 # Usage: scripts/test.sh            (CI runs exactly this: .ci/run)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +20,9 @@ echo "== release build and tests"
 cmake --preset release > /dev/null
 cmake --build --preset release -j "$jobs"
 ctest --preset release -j "$jobs"
+
+echo "== SLURM: the README's recipe on a one-node cluster on localhost"
+tests/slurm_local_test.sh build/release/src/octrace
 
 echo "== AddressSanitizer + UBSan build and CPU-side tests"
 cmake --preset asan > /dev/null

@@ -75,6 +75,18 @@ if(NOT OCTRACE_SANITIZE)
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
   set_tests_properties(cli.end_to_end PROPERTIES LABELS gpu TIMEOUT 600)
 
+  # merge --status: a farm's progress from its folder of checkpoints.
+  add_test(NAME cli.merge_status
+           COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/merge_status_test.sh)
+  set_tests_properties(cli.merge_status PROPERTIES LABELS gpu TIMEOUT 300)
+
+  # The README's SLURM and Kubernetes recipes: its lines are the scripts' own, the
+  # manifest is valid YAML with the batch scripts' flags.
+  add_test(NAME deploy.recipes COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}
+                                       /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py)
+  set_tests_properties(deploy.recipes PROPERTIES LABELS cpu)
+
   # Bad input of every kind (tests/data/bad and more): one-line errors or renders with
   # warnings, never a crash, a hang or a silently black image.
   add_test(NAME cli.reliability
