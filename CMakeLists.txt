@@ -30,4 +30,4 @@ if(OCTRACE_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-install(TARGETS octrace RUNTIME DESTINATION bin)
+include(cmake/Install.cmake)

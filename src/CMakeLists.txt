@@ -88,7 +88,6 @@ add_executable(octrace
   app/cmd_shaders.cpp
   app/cmd_bench.cpp
 )
-target_compile_definitions(octrace PRIVATE OCTRACE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(octrace PRIVATE octrace_gpu octrace_bench CLI11::CLI11)
 
 # octrace_viewer: the interactive viewer (`octrace view`): GLFW window, Dear ImGui panel.

@@ -87,6 +87,16 @@ if(NOT OCTRACE_SANITIZE)
                                        /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py)
   set_tests_properties(deploy.recipes PROPERTIES LABELS cpu)
 
+  # get-assets.sh's web path against a local HTTP server.
+  add_test(NAME assets.web_path COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}
+                                        bash ${CMAKE_CURRENT_SOURCE_DIR}/assets_web_test.sh)
+  set_tests_properties(assets.web_path PROPERTIES LABELS cpu SKIP_RETURN_CODE 77)
+
+  # cmake --install and the .deb (cpack, dpkg-shlibdeps), each rendering the default scene.
+  add_test(NAME install.deb COMMAND ${CMAKE_COMMAND} -E env BUILD=${PROJECT_BINARY_DIR} ROOT=${PROJECT_SOURCE_DIR}
+                                    bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh)
+  set_tests_properties(install.deb PROPERTIES LABELS gpu TIMEOUT 300)
+
   # Bad input of every kind (tests/data/bad and more): one-line errors or renders with
   # warnings, never a crash, a hang or a silently black image.
   add_test(NAME cli.reliability

@@ -20,6 +20,7 @@
 #include "bench/plot.h"
 #include "bench/report.h"
 #include "core/error.h"
+#include "octrace_version.h"
 
 namespace ot::app {
 namespace {
