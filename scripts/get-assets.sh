@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --mirror) mirror=$2; shift 2 ;;
     --scene) scenes+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "get-assets: unknown argument $1" >&2; exit 2 ;;
   esac
 done
