@@ -15,7 +15,7 @@ packages=(
   xvfb xauth xdotool x11-utils imagemagick
   python3 python3-matplotlib python3-numpy python3-yaml
   libembree-dev
-  libopenmesh-apps pfstools curl
+  libopenmesh-apps pfstools curl patchelf
 )
 case "${1:-}" in
   "") ;;

@@ -8,5 +8,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/get-assets.sh --scene scenes/cornell-bunny.json
 cmake --preset release > /dev/null
-cmake --build --preset release -j "$(nproc)"
+cmake --build --preset release -j "$(nproc)" --target octrace
 build/release/src/octrace render scenes/cornell-bunny.json --spp 128 --out cornell-bunny.png "$@"

@@ -97,6 +97,11 @@ if(NOT OCTRACE_SANITIZE)
                                     bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh)
   set_tests_properties(install.deb PROPERTIES LABELS gpu TIMEOUT 300)
 
+  # The relocatable bundle (scripts/bundle.sh) and, from it, the real-GPU check on llvmpipe.
+  add_test(NAME install.bundle COMMAND ${CMAKE_COMMAND} -E env BUILD=${PROJECT_BINARY_DIR} ROOT=${PROJECT_SOURCE_DIR}
+                                       bash ${CMAKE_CURRENT_SOURCE_DIR}/bundle_test.sh)
+  set_tests_properties(install.bundle PROPERTIES LABELS gpu TIMEOUT 600 SKIP_RETURN_CODE 77)
+
   # Bad input of every kind (tests/data/bad and more): one-line errors or renders with
   # warnings, never a crash, a hang or a silently black image.
   add_test(NAME cli.reliability

@@ -8,23 +8,25 @@
 # Usage: tests/clone_quickstart_test.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-base=$(mktemp -d /tmp/octrace-clone.XXXXXX)
-trap 'rm -rf "$base"' EXIT
-clone=$base
+base=$(mktemp -d /tmp/octrace-clone.XXXXXX) work=$(mktemp -d)
+trap 'rm -rf "$base" "$work"' EXIT
+# The clone at this tree's depth (for ccache): $base itself, or folders below it.
 depth=$(tr -cd / <<< "$root" | wc -c)
-for ((i = 2; i < depth; i++)); do clone=$clone/d; done
-mkdir -p "$clone"
-git clone -q "$root" "$clone/repo"
+clone=$base
+for ((i = 3; i < depth; i++)); do clone=$clone/d; done
+[ "$depth" -le 2 ] || clone=$clone/repo
+mkdir -p "$(dirname "$clone")"
+git clone -q "$root" "$clone"
 # What is committed, plus the working tree's changes (CI runs on a checkout; this keeps
 # the test meaningful before a commit too).
-git -C "$root" diff HEAD | git -C "$clone/repo" apply --allow-empty
-[ ! -e "$clone/shared" ] || { echo "FAIL: $clone/shared exists"; exit 1; }
-cd "$clone/repo"
-export CCACHE_BASEDIR=/ OCTRACE_ASSET_CACHE=$base/cache
+git -C "$root" diff HEAD | git -C "$clone" apply --allow-empty
+[ ! -e "$clone/../shared" ] || { echo "FAIL: $clone/../shared exists"; exit 1; }
+cd "$clone"
+export CCACHE_BASEDIR=/ OCTRACE_ASSET_CACHE=$work/cache
 start=$(date +%s)
-scripts/quickstart.sh --width 64 --height 64 --spp 4 > "$base/log" 2>&1 || { tail -n 20 "$base/log"; echo "FAIL: quickstart"; exit 1; }
-grep -q 'get-assets: 0 copied from the mirror, 2 from registries' "$base/log" ||
-  { grep get-assets "$base/log"; echo "FAIL: the model did not come from the registry"; exit 1; }
+scripts/quickstart.sh --width 64 --height 64 > "$work/log" 2>&1 || { tail -n 20 "$work/log"; echo "FAIL: quickstart"; exit 1; }
+grep -q 'get-assets: 0 copied from the mirror, 2 from registries' "$work/log" ||
+  { grep get-assets "$work/log"; echo "FAIL: the model did not come from the registry"; exit 1; }
 [ -s cornell-bunny.png ] || { echo "FAIL: no cornell-bunny.png"; exit 1; }
 [ "$(identify -format '%m %wx%h' cornell-bunny.png)" = 'PNG 64x64' ] || { echo "FAIL: cornell-bunny.png is not a 64x64 PNG"; exit 1; }
 echo "plain clone: quickstart rendered cornell-bunny.png from the registries in $(($(date +%s) - start)) s"

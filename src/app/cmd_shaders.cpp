@@ -1,6 +1,7 @@
-// octrace shaders [--dump DIR]: lists the embedded shader files; with --dump, writes every
-// program variant as the driver receives it (includes resolved, defines set), e.g. for
-// glslangValidator (tests/validate_shaders.sh does that).
+// octrace shaders [--dump DIR] [--compile]: lists the embedded shader files; with --dump,
+// writes every program variant as the driver receives it (includes resolved, defines set),
+// e.g. for glslangValidator (tests/validate_shaders.sh does that); with --compile, has the
+// OpenGL driver compile and link every variant and says which driver did.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -9,6 +10,8 @@
 #include "app/commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "gpu/context.h"
+#include "gpu/program.h"
 #include "gpu/shader_source.h"
 
 namespace ot::app {
@@ -25,12 +28,64 @@ void write_text(const std::filesystem::path& out, const std::string& text) {
   std::printf("%s\n", out.c_str());
 }
 
+// Every program variant octrace builds: each(NAME, SHADER FILE, DEFINES).
+template <typename Each>
+void for_each_variant(Each each) {
+  const std::pair<const char*, gpu::Defines> accels[] = {
+      {"none", {{"OT_ACCEL_NONE", "1"}}},
+      {"octree", {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}}},
+      {"bvh", {{"OT_ACCEL_BVH", "1"}}},
+  };
+  // Each with storage-buffer reads, with texel fetches, and specialised: texel fetches for a
+  // scene without spheres, the octree's root list as constants (the variants SceneBuffers
+  // picks from).
+  const std::pair<const char*, gpu::Defines> reads[] = {
+      {"storage", {}},
+      {"texel", {{"OT_TEXEL_FETCH", "1"}}},
+      {"texel_nospheres", {{"OT_TEXEL_FETCH", "1"}, {"OT_NO_SPHERES", "1"}, {"OT_ROOT_LIST", "0u, 2u, 5u"}}},
+  };
+  for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
+    for (const auto& [accel, accel_defines] : accels) {
+      for (const auto& [read, read_defines] : reads) {
+        gpu::Defines defines = accel_defines;
+        defines.insert(defines.end(), read_defines.begin(), read_defines.end());
+        const std::string stem = std::filesystem::path(program).stem().string();
+        each(fmt::format("{}_{}_{}.comp", stem, accel, read), program, defines);
+      }
+    }
+  }
+  // The viewer's display pass: one variant per stage.
+  for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) each(stage, stage, {});
+}
+
+// The driver compiles and links every variant (the display pass's two stages together).
+void compile_variants() {
+  gpu::HeadlessContext context;
+  int count = 0;
+  for_each_variant([&](const std::string& name, const char* file, const gpu::Defines& defines) {
+    if (name == "display.vert" || name == "display.frag") return;
+    gpu::Program program(file, defines);
+    std::printf("%s: compiled and linked\n", name.c_str());
+    ++count;
+  });
+  gpu::Program display("display.vert", "display.frag", {});
+  std::printf("display.vert + display.frag: compiled and linked\n");
+  std::printf("%d programs built by %s (%s, OpenGL %s) on %s\n", count + 1, context.info().renderer.c_str(),
+              context.info().vendor.c_str(), context.info().version.c_str(), context.description().c_str());
+}
+
 }  // namespace
 
 std::function<int()> add_shaders_command(CLI::App& c) {
   auto dir = std::make_shared<std::string>();
+  auto compile = std::make_shared<bool>(false);
   c.add_option("--dump", *dir, "Write each program variant, expanded, into this folder");
-  return [dir] {
+  c.add_flag("--compile", *compile, "Have the OpenGL driver compile and link every program variant");
+  return [dir, compile] {
+    if (*compile) {
+      compile_variants();
+      return 0;
+    }
     if (dir->empty()) {
       for (const gpu::EmbeddedShader& s : gpu::embedded_shaders()) std::printf("%s\n", s.name);
       return 0;
@@ -38,35 +93,9 @@ std::function<int()> add_shaders_command(CLI::App& c) {
     std::error_code ec;
     std::filesystem::create_directories(*dir, ec);
     if (ec || !std::filesystem::is_directory(*dir)) throw Error(*dir, "cannot make this folder");
-    const std::pair<const char*, gpu::Defines> accels[] = {
-        {"none", {{"OT_ACCEL_NONE", "1"}}},
-        {"octree", {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}}},
-        {"bvh", {{"OT_ACCEL_BVH", "1"}}},
-    };
-    // Each with storage-buffer reads, with texel fetches, and specialised: texel fetches for a
-    // scene without spheres, the octree's root list as constants (the variants SceneBuffers
-    // picks from).
-    const std::pair<const char*, gpu::Defines> reads[] = {
-        {"storage", {}},
-        {"texel", {{"OT_TEXEL_FETCH", "1"}}},
-        {"texel_nospheres", {{"OT_TEXEL_FETCH", "1"}, {"OT_NO_SPHERES", "1"}, {"OT_ROOT_LIST", "0u, 2u, 5u"}}},
-    };
-    for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
-      for (const auto& [accel, accel_defines] : accels) {
-        for (const auto& [read, read_defines] : reads) {
-          gpu::Defines defines = accel_defines;
-          defines.insert(defines.end(), read_defines.begin(), read_defines.end());
-          std::string stem = std::filesystem::path(program).stem().string();
-          std::filesystem::path out = std::filesystem::path(*dir) / fmt::format("{}_{}_{}.comp", stem, accel, read);
-          write_text(out, gpu::expand_shader(program, defines).text);
-        }
-      }
-    }
-    // The viewer's display pass: one variant per stage.
-    for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) {
-      std::filesystem::path out = std::filesystem::path(*dir) / stage;
-      write_text(out, gpu::expand_shader(stage, {}).text);
-    }
+    for_each_variant([&](const std::string& name, const char* file, const gpu::Defines& defines) {
+      write_text(std::filesystem::path(*dir) / name, gpu::expand_shader(file, defines).text);
+    });
     return 0;
   };
 }
