@@ -34,7 +34,7 @@ add_executable(octrace_cpu_tests
   shader_source_test.cpp
 )
 target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main PkgConfig::STB)
-gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
 # The fuzzers' kept corpora and crashers, and the bad files of tests/data/bad, through the
 # product's loaders (FUZZING.md); also run under AddressSanitizer + UBSan.
@@ -57,7 +57,7 @@ if(NOT OCTRACE_SANITIZE)
     scale_test.cpp
   )
   target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main)
-  gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
   # Every shader program variant, expanded as the driver sees it, through glslangValidator.
   if(GLSLANG_VALIDATOR)
@@ -145,7 +145,7 @@ endif()
 # quick octree sweep end to end on the GPU, checked for structure, not speed.
 add_executable(octrace_bench_tests bench_unit_test.cpp)
 target_link_libraries(octrace_bench_tests PRIVATE octrace_bench octrace_test_support GTest::gtest_main)
-gtest_discover_tests(octrace_bench_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(octrace_bench_tests PROPERTIES LABELS cpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 if(NOT OCTRACE_SANITIZE)
   add_test(NAME bench.quick
            COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}

@@ -94,6 +94,7 @@ TEST(AccelEquivalence, SliversBesideTheSplittingPlanes) {
 // The octree's root list (accel.h) holds the box's walls: the empty box (its tree holds
 // only the light), the deer's box, and the deer's with the list cut to three.
 TEST(AccelEquivalence, RootListScenes) {
+  test::asset("deer/deer_1508.obj");
   for (const char* name : {"cornell-empty.json", "cornell-deer.json"}) {
     GpuScene gpu = build_gpu_scene(load_scene(std::string(OCTRACE_SCENE_DIR) + "/" + name));
     Accel octree = build_octree(gpu, {}), bvh = build_bvh(gpu, {});

@@ -12,6 +12,7 @@
 #include "bench/runner.h"
 #include "bench/scenes.h"
 #include "core/error.h"
+#include "support/test_scenes.h"
 
 namespace ot::bench {
 namespace {
@@ -286,6 +287,7 @@ TEST(BenchScenes, ThesisScenesAndScalingSeries) {
 }
 
 TEST(BenchScenes, ModelReplacedInABaseScene) {
+  ot::test::asset("deer/deer_1508.obj");
   const std::filesystem::path dir = OCTRACE_SCENE_DIR;
   Scene s = load_scene_with_model(dir / "cornell-bunny.json",
                                   std::filesystem::path(OCTRACE_ASSET_DIR) / "deer" / "deer_1508.obj");

@@ -51,6 +51,7 @@ void check_bvh(const GpuScene& gpu, const BvhParams& params) {
 }
 
 TEST(Bvh, Invariants) {
+  test::asset("deer/deer_1508.obj");
   for (const char* scene : {"cornell-bunny.json", "cornell-deer.json"}) {
     GpuScene gpu = build_gpu_scene(load_scene(std::string(OCTRACE_SCENE_DIR) + "/" + scene));
     check_bvh(gpu, {});

@@ -151,6 +151,7 @@ Aabb bounds_without(const GpuScene& gpu, const std::vector<std::uint32_t>& exclu
 TEST(Octree, RootListHoldsThePrimitivesSpanningHalfTheScene) {
   // The deer's Cornell box: the five walls (triangles 0-9) span the box on two axes, the
   // light (10-11) and the deer do not. The tree is built over the light and the deer alone.
+  test::asset("deer/deer_1508.obj");
   Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-deer.json");
   GpuScene gpu = build_gpu_scene(s);
   Accel a = build_octree(gpu, {});
@@ -233,6 +234,7 @@ TEST(Octree, CoplanarOverlappingTrianglesStopSplitting) {
 }
 
 TEST(Octree, SameTreeWithAnyNumberOfThreads) {
+  test::asset("deer/deer_1508.obj");
   Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-deer.json");
   GpuScene gpu = build_gpu_scene(s);
   Accel one = build_octree(gpu, {8, 16, 1}), two = build_octree(gpu, {8, 16, 2}), many = build_octree(gpu, {8, 16, 7});

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 namespace ot::test {
@@ -12,9 +14,20 @@ Scene scene_from_json(const std::string& json) {
   return parse_scene(json, std::filesystem::path(OCTRACE_SCENE_DIR) / "inline-test.json");
 }
 
+// Why scripts/get-assets.sh could not bring `relative` ("" when it did not say).
+std::string unavailable_reason(const std::string& relative) {
+  std::ifstream list(std::filesystem::path(OCTRACE_ASSET_DIR) / "UNAVAILABLE");
+  for (std::string line; std::getline(list, line);)
+    if (line.rfind(relative + '\t', 0) == 0) return line.substr(relative.size() + 1);
+  return {};
+}
+
 std::string asset(const std::string& relative) {
   std::filesystem::path p = std::filesystem::path(OCTRACE_ASSET_DIR) / relative;
   if (!std::filesystem::exists(p)) {
+    // CTest reports a test that prints this line as skipped (SKIP_REGULAR_EXPRESSION).
+    const std::string why = unavailable_reason(relative);
+    if (!why.empty()) std::printf("octrace-test: unavailable asset: %s: %s\n", relative.c_str(), why.c_str());
     ADD_FAILURE() << p << " is missing: run scripts/get-assets.sh first";
     throw std::runtime_error("missing asset " + p.string());
   }

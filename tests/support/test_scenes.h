@@ -16,7 +16,9 @@ namespace ot::test {
 
 // Parses JSON as a scene file that lives in scenes/ (so "../assets/models/..." resolves).
 Scene scene_from_json(const std::string& json);
-// assets/models/<relative>; fails the test run with advice if missing.
+// assets/models/<relative>; fails the test run with advice if missing. A file that
+// scripts/get-assets.sh listed in assets/models/UNAVAILABLE (a model only on the web or in
+// the mirror) is named with the reason on stdout, and CTest reports the test as skipped.
 std::string asset(const std::string& relative);
 // A scene holding just one mesh file, untransformed, and nothing else.
 Scene mesh_scene(const std::string& asset_relative);
