@@ -4,7 +4,7 @@
 # Usage: scripts/install-deps.sh [--slurm]   (as root, or with sudo available)
 set -euo pipefail
 packages=(
-  build-essential cmake ninja-build pkg-config git ca-certificates
+  build-essential cmake ninja-build pkg-config git ca-certificates ccache
   clang clang-format libclang-rt-dev clang-16 libclang-rt-16-dev
   libglfw3-dev libepoxy-dev libegl-dev libgl-dev libglm-dev libimgui-dev
   libassimp-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libfmt-dev

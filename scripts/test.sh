@@ -2,7 +2,8 @@
 # Installs what octrace needs, builds it, and runs every test: formatting, the release
 # suite (CPU tests, GPU tests on whatever EGL gives -- Mesa's llvmpipe on machines
 # without a GPU --, shader validation, the command line end to end and on bad input), then
-# the README's SLURM recipe on a one-node SLURM cluster on localhost (as root), then the
+# the README's SLURM recipe on a one-node SLURM cluster on localhost (as root), a plain
+# clone (no mirror folder) running scripts/quickstart.sh through to its picture, then the
 # CPU-side suite again under AddressSanitizer + UndefinedBehaviorSanitizer, then a short
 # smoke run of every libFuzzer target.
 # Usage: scripts/test.sh            (CI runs exactly this: .ci/run)
@@ -11,6 +12,9 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/get-assets.sh
 jobs=$(nproc)
+# ccache shares compiles between the builds here and the plain clone's (same depth, paths
+# made relative to / ).
+export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR=/
 
 echo "== clang-format"
 files=$(git ls-files 'src/*.cpp' 'src/*.h' 'tests/*.cpp' 'tests/*.h' 'bench/*.cpp' 'bench/*.h' 'fuzz/*.cpp' 'fuzz/*.h' 2>/dev/null || true)
@@ -23,6 +27,9 @@ ctest --preset release -j "$jobs"
 
 echo "== SLURM: the README's recipe on a one-node cluster on localhost"
 tests/slurm_local_test.sh build/release/src/octrace
+
+echo "== a plain clone: scripts/quickstart.sh with the model from Debian's registry"
+tests/clone_quickstart_test.sh
 
 echo "== AddressSanitizer + UBSan build and CPU-side tests"
 cmake --preset asan > /dev/null

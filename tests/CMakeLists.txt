@@ -150,5 +150,5 @@ if(NOT OCTRACE_SANITIZE)
   add_test(NAME bench.quick
            COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_test.sh)
-  set_tests_properties(bench.quick PROPERTIES LABELS gpu TIMEOUT 900)
+  set_tests_properties(bench.quick PROPERTIES LABELS gpu TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

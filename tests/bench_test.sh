@@ -13,6 +13,11 @@ failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
+# The four thesis scenes' models; one that scripts/get-assets.sh could not bring skips this.
+for m in deer/deer_1508.obj space/hubble_nasa_7672.obj dragon/dragon_100k.obj; do
+  why=$(awk -F'\t' -v m="$m" '$1 == m {print $2}' "$ROOT/assets/models/UNAVAILABLE" 2> /dev/null)
+  [ -z "$why" ] || { echo "octrace-test: unavailable asset: $m: $why"; exit 77; }
+done
 
 expect_error() {
   local desc=$1 want=$2
