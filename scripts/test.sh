@@ -3,7 +3,8 @@
 # suite (CPU tests, GPU tests on whatever EGL gives -- Mesa's llvmpipe on machines
 # without a GPU --, shader validation, the command line end to end and on bad input), then
 # the README's SLURM recipe on a one-node SLURM cluster on localhost (as root), a plain
-# clone (no mirror folder) running scripts/quickstart.sh through to its picture, then the
+# clone (no mirror folder) running scripts/quickstart.sh through to its picture, every
+# model that Debian, npm and the recipes give fetched without a mirror, then the
 # CPU-side suite again under AddressSanitizer + UndefinedBehaviorSanitizer, then a short
 # smoke run of every libFuzzer target.
 # Usage: scripts/test.sh            (CI runs exactly this: .ci/run)
@@ -30,6 +31,9 @@ tests/slurm_local_test.sh build/release/src/octrace
 
 echo "== a plain clone: scripts/quickstart.sh with the model from Debian's registry"
 tests/clone_quickstart_test.sh
+
+echo "== every model from the registries and recipes, without a mirror"
+tests/assets_registry_test.sh
 
 echo "== AddressSanitizer + UBSan build and CPU-side tests"
 cmake --preset asan > /dev/null
