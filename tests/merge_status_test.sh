@@ -5,13 +5,10 @@
 # seed is rendered; bad use gets a one-line error.
 # Run by CTest with OCTRACE (the binary) and ROOT (the source tree) set.
 set -u
-O=$OCTRACE
-S=$ROOT/scenes/cornell-bunny.json
-T=$(mktemp -d)
+O=$OCTRACE S=$ROOT/scenes/cornell-bunny.json T=$(mktemp -d) failures=0
 trap 'rm -rf "$T"' EXIT
-failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-# has DESCRIPTION TEXT: the last status report contains TEXT as a whole line's part.
+# has DESCRIPTION TEXT: the last status report contains TEXT.
 has() { grep -qF -- "$2" "$T/status" || fail "$1: '$2' not in: $(cat "$T/status")"; }
 status() { "$O" merge --status "$T/farm" "$@" > "$T/status" 2> "$T/err" || fail "status exit $?: $(cat "$T/err")"; }
 small=(--width 24 --height 16 --spp 2 -q)
