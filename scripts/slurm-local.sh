@@ -10,8 +10,10 @@
 # Usage: scripts/slurm-local.sh [--octrace BIN] [--work DIR] [--scene SCENE] [--tasks N]
 #                               [--spp N] [--fail-task I]
 #   --fail-task I   task I renders a scene path that does not exist (to see the merge held back)
+#   OCTRACE_SLURM_KEEP=1 keeps the cluster's folder (configuration, logs) afterwards
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+args=("$@")
 octrace=$root/build/release/src/octrace work= scene=$root/scenes/cornell-bunny.json
 tasks=4 spp=8 fail_task=
 while [ $# -gt 0 ]; do
@@ -22,11 +24,11 @@ while [ $# -gt 0 ]; do
     --tasks) tasks=$2; shift 2 ;;
     --spp) spp=$2; shift 2 ;;
     --fail-task) fail_task=$2; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "slurm-local: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-if [ "$(id -u)" -ne 0 ]; then exec sudo --preserve-env=PATH "$0" "$@"; fi
+if [ "$(id -u)" -ne 0 ]; then exec sudo --preserve-env=PATH "$0" ${args[@]+"${args[@]}"}; fi
 "$root/scripts/install-deps.sh" --slurm
 [ -x "$octrace" ] || { echo "slurm-local: $octrace is not an executable (build it first)" >&2; exit 2; }
 octrace=$(cd "$(dirname "$octrace")" && pwd)/$(basename "$octrace")
@@ -37,7 +39,8 @@ work=$(cd "$work" && pwd)
 cluster=$(mktemp -d /tmp/octrace-slurm.XXXXXX)
 pids=()
 
-# Cancels the jobs still in the queue, then stops, by PID, every daemon this script started, newest first, and waits for each to go.
+# Cancels the jobs still in the queue, then stops, by PID, every daemon this script
+# started, newest first, and waits for each to go.
 stop_cluster() {
   local i pid
   if [ ${#pids[@]} -eq 3 ] && squeue -h -o %i 2> /dev/null | grep -q .; then
