@@ -11,7 +11,7 @@
 # and summary.md; steps.tsv has each step's exit status and seconds. A failed step is
 # recorded and the check goes on. docs/gpu-check.md says how to use it.
 # Usage: gpu-check.sh [OUT]   (default gpu-check-HOST-UTCTIME)
-#   OCTRACE_GPU_CHECK_TINY=1  tiny sizes and times (tests it on llvmpipe in about a minute)
+#   OCTRACE_GPU_CHECK_TINY=1  tiny sizes and times (tests it on llvmpipe in about 1.5 minutes)
 #   OCTRACE, OCTRACE_SHARE    the binary and share/octrace (default: beside this script)
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -19,7 +19,7 @@ octrace=${OCTRACE:-$here/octrace}
 share=${OCTRACE_SHARE:-$here/../share/octrace}
 out=${1:-gpu-check-$(hostname -s)-$(date -u +%Y%m%dT%H%M%SZ)}
 if [ "${OCTRACE_GPU_CHECK_TINY:-0}" = 1 ]; then
-  size=32 render_seconds=8 rays=4096 repeat=1 frames_a=2 frames_b=30
+  size=32 render_seconds=15 rays=4096 repeat=1 frames_a=2 frames_b=30
   bench=(--quick --size 32x32 --spp 1 --budget 2 --scenes bunny --no-scaling --no-embree --no-cpu-raycast --diffuse-rays 4096 --repeat 1 --no-plots)
 else
   size=600 render_seconds=40 rays=1048576 repeat=3 frames_a=30 frames_b=230

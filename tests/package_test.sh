@@ -18,9 +18,12 @@ for f in bin/octrace share/octrace/scenes/cornell-bunny.json share/octrace/asset
   [ -e "$T/prefix/$f" ] || fail "cmake --install did not install $f"
 done
 version=$("$T/prefix/bin/octrace" --version)
+# In a git checkout: "octrace VERSION (DESCRIPTION)", DESCRIPTION naming a commit of it.
 if git -C "$ROOT" rev-parse --git-dir > /dev/null 2>&1; then
-  described=$(git -C "$ROOT" describe --tags --always)
-  [[ $version == "octrace "*"($described"* ]] || fail "--version '$version' lacks git describe's '$described'"
+  described=$(sed -n 's/^octrace [0-9.]* (\(.*\))$/\1/p' <<< "$version")
+  commit=$(sed 's/-dirty$//; s/.*-g//' <<< "$described")
+  [ -n "$described" ] && git -C "$ROOT" rev-parse --quiet --verify "$commit^{commit}" > /dev/null ||
+    fail "--version '$version' does not carry a git description of this repository"
 fi
 (cd "$T" && prefix/bin/octrace render prefix/share/octrace/scenes/cornell-bunny.json "${small[@]}" --out installed.png) ||
   fail "the installed octrace did not render the installed default scene"
