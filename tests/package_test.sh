@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installing and packaging: `cmake --install` into a temporary prefix gives bin/octrace,
-# whose --version carries `git describe`, and share/octrace with the scenes, the default
+# whose --version carries `git describe` (the project version alone outside git), and share/octrace with the scenes, the default
 # scene's model and the documents; the default scene renders from there. cpack makes a
 # .deb whose Depends come from dpkg-shlibdeps (the libraries octrace links); unpacked
 # with dpkg -x into a temporary root, its octrace renders the default scene from there.
@@ -25,6 +25,10 @@ if git -C "$ROOT" rev-parse --git-dir > /dev/null 2>&1; then
   [ -n "$described" ] && git -C "$ROOT" rev-parse --quiet --verify "$commit^{commit}" > /dev/null ||
     fail "--version '$version' does not carry a git description of this repository"
 fi
+# Outside a git checkout (a source tarball): the project version alone.
+mkdir -p "$T/no-git"
+cmake -DSOURCE_DIR="$T/no-git" -DVERSION=9.8.7 -DOUT="$T/no-git/v.h" -P "$ROOT/cmake/version.cmake"
+grep -qx '#define OCTRACE_VERSION "9.8.7"' "$T/no-git/v.h" || fail "outside git: $(cat "$T/no-git/v.h")"
 (cd "$T" && prefix/bin/octrace render prefix/share/octrace/scenes/cornell-bunny.json "${small[@]}" --out installed.png) ||
   fail "the installed octrace did not render the installed default scene"
 [ -s "$T/installed.png" ] || fail "no image from the installed octrace"
