@@ -2,7 +2,8 @@
 # octrace merge --status DIR end to end: a folder of checkpoints from tiny renders (some
 # seeds missing, a merged checkpoint beside its parts, a damaged file, one of another
 # size, a repeated seed) is listed with what is missing, and completes once the last
-# seed is rendered; bad use gets a one-line error.
+# seed is rendered; a folder of sample ranges of one seed says which range and share is
+# missing; bad use gets a one-line error.
 # Run by CTest with OCTRACE (the binary) and ROOT (the source tree) set.
 set -u
 O=$OCTRACE S=$ROOT/scenes/cornell-bunny.json T=$(mktemp -d) failures=0
@@ -19,7 +20,7 @@ done
 
 status --tasks 4 --expect-spp 8
 has "header" "3 checkpoints (0 unreadable), 6 spp, seeds 0-1,3"
-has "a part" "part-3.pfm.ckpt  2 spp  seed 3  24x16  depth"
+has "a part" "part-3.pfm.ckpt  2 spp  samples 0..1 of seed 3 (sobol)  24x16  depth"
 has "missing task" "tasks: 3 of 4 done; missing seeds: 2"
 has "missing samples" "samples: 6 of 8 spp done; 2 spp missing"
 has "verdict" "incomplete"
@@ -28,7 +29,7 @@ has "verdict" "incomplete"
 "$O" merge "$T/farm/part-0.pfm.ckpt" "$T/farm/part-1.pfm.ckpt" --out "$T/m.pfm" --checkpoint "$T/farm/m01.ckpt" \
   2> /dev/null || fail "merge"
 status --expect-spp 8
-has "merged listed" "m01.ckpt  4 spp  seeds 0-1  24x16"
+has "merged listed" "m01.ckpt  4 spp  samples 0..1 of seed 0 (sobol); samples 0..1 of seed 1 (sobol)  24x16"
 has "merged marked" "merged"
 has "merged counted once" "samples: 6 of 8 spp done"
 
@@ -39,8 +40,9 @@ head -c 100 "$T/farm/part-3.pfm.ckpt" > "$T/farm/cut.ckpt"
 status --tasks 4
 has "damaged" "cut.ckpt  unreadable:"
 has "another size" "merge would refuse it: is 8x8, again-1.pfm.ckpt is 24x16"
-has "repeated seed" "repeats seed 1 of again-1.pfm.ckpt"
-has "seed beyond the tasks" "1 seed(s) beyond 0-3 are present too"
+has "repeated seed" "part-1.pfm.ckpt  2 spp  samples 0..1 of seed 1 (sobol)  24x16  depth 8"
+has "overlap named" "overlaps again-1.pfm.ckpt"
+has "seed beyond the tasks" "seeds beyond 0-3 are present too: 7"
 rm "$T/farm/cut.ckpt" "$T/farm/small.pfm.ckpt" "$T/farm/again-1.pfm.ckpt"
 
 # The last seed completes the farm.
@@ -50,6 +52,18 @@ has "all tasks" "tasks: 4 of 4 done; missing seeds: none"
 has "all samples" "samples: 8 of 8 spp done; 0 spp missing"
 has "complete" "complete"
 grep -q incomplete "$T/status" && fail "a complete farm reported incomplete"
+
+# A farm of sample ranges of one seed (--first-sample): the missing range and its task.
+mkdir "$T/shards"
+for first in 0 4 12; do
+  "$O" render "$S" --width 24 --height 16 --spp 4 --first-sample "$first" -q --out "$T/shards/s$first.pfm" 2> /dev/null ||
+    fail "render from sample $first"
+done
+"$O" merge --status "$T/shards" --tasks 4 --expect-spp 16 > "$T/status" 2> "$T/err" || fail "status of shards: $(cat "$T/err")"
+has "shard listed" "s12.pfm.ckpt  4 spp  samples 12..15 of seed 0 (sobol)"
+has "missing range" "samples: missing sample indices 8..11"
+has "missing share" "tasks: 3 of 4 done; missing tasks (equal shares of 16 spp): 2"
+has "shard samples" "samples: 12 of 16 spp done; 4 spp missing"
 
 # Bad use.
 "$O" merge --status "$T/nowhere" > /dev/null 2> "$T/err"

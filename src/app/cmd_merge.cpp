@@ -1,6 +1,7 @@
 // octrace merge A.ckpt B.ckpt ... --out FILE: combines checkpoints of one scene rendered
-// with different seeds (on one machine or many) into the image of all their samples.
-// merge --status DIR reports how far a folder of checkpoints has got (cmd_merge_status.cpp).
+// with different seeds or disjoint sample ranges (--first-sample), on one machine or many,
+// into the image of all their samples. merge --status DIR reports how far a folder of
+// checkpoints has got (cmd_merge_status.cpp).
 #include <fmt/format.h>
 
 #include <cmath>

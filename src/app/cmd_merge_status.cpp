@@ -1,9 +1,11 @@
-// octrace merge --status DIR: lists the checkpoints of a folder (samples, seeds, size,
-// depth, rendering time; damaged or unreadable ones with the reason), flags those that
-// merge would refuse beside the first (another scene, size or depth; a repeated seed),
-// and says what is missing: the seeds 0..N-1 of --tasks N no checkpoint holds, and the
-// samples per pixel still to render for --expect-spp. Samples are counted once per seed,
-// so a merged checkpoint beside its parts does not count them twice.
+// octrace merge --status DIR: lists the checkpoints of a folder (samples, their ranges of
+// sample indices per seed, size, depth, rendering time; damaged or unreadable ones with
+// the reason), flags those that merge would refuse beside the first (another scene, size
+// or depth; samples another one holds), and says what is missing: for a farm of seeds the
+// seeds 0..N-1 of --tasks N that no checkpoint holds; for a farm of sample ranges of one
+// seed (--first-sample) the ranges of [0, --expect-spp) no checkpoint holds, and which of
+// the N equal shares those fall in; and the samples per pixel still to render. Samples are
+// counted once, so a merged checkpoint beside its parts does not count them twice.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -26,13 +28,13 @@ struct Entry {
   std::string problem;  // why it cannot be read ("" = read)
 };
 
-// "0-3,7,9-10": sorted seeds as ranges.
-std::string seed_ranges(const std::set<std::uint32_t>& seeds) {
+// "0-3,7,9-10": sorted numbers as ranges.
+std::string number_ranges(const std::set<std::uint64_t>& numbers) {
   std::string out;
-  for (auto it = seeds.begin(); it != seeds.end();) {
-    const std::uint32_t first = *it;
-    std::uint32_t last = first;
-    while (++it != seeds.end() && *it == last + 1) ++last;
+  for (auto it = numbers.begin(); it != numbers.end();) {
+    const std::uint64_t first = *it;
+    std::uint64_t last = first;
+    while (++it != numbers.end() && *it == last + 1) ++last;
     out += (out.empty() ? "" : ",") + (first == last ? fmt::format("{}", first) : fmt::format("{}-{}", first, last));
   }
   return out.empty() ? "none" : out;
@@ -66,65 +68,112 @@ std::string mismatch(const Checkpoint& c, const Entry& first) {
   return {};
 }
 
+// Sample indices held, per (seed, sampler): half-open intervals, joined.
+using Key = std::pair<std::uint32_t, std::uint32_t>;
+using Intervals = std::map<std::uint64_t, std::uint64_t>;  // first -> end
+
+void add_interval(Intervals& held, std::uint64_t first, std::uint64_t end) {
+  auto it = held.upper_bound(first);
+  if (it != held.begin() && std::prev(it)->second >= first) first = (--it)->first;
+  while (it != held.end() && it->first <= end) {
+    end = std::max(end, it->second);
+    it = held.erase(it);
+  }
+  held[first] = end;
+}
+
 struct Totals {
-  std::set<std::uint32_t> seeds;
-  std::uint64_t spp = 0;  // counted once per seed
+  std::map<Key, Intervals> held;
+  std::uint64_t spp = 0;  // every sample counted once
   std::size_t readable = 0;
 };
 
-// Merged checkpoints (several seeds) first, so that their parts beside them count once.
 Totals count_samples(const std::vector<Entry>& entries) {
-  std::vector<const Entry*> order;
-  for (const Entry& e : entries)
-    if (e.problem.empty()) order.push_back(&e);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Entry* a, const Entry* b) { return a->ckpt.seeds.size() > b->ckpt.seeds.size(); });
   Totals t;
-  t.readable = order.size();
-  for (const Entry* e : order) {
-    const bool counted =
-        std::any_of(e->ckpt.seeds.begin(), e->ckpt.seeds.end(), [&](std::uint32_t s) { return t.seeds.count(s) != 0; });
-    if (!counted) t.spp += e->ckpt.spp;
-    t.seeds.insert(e->ckpt.seeds.begin(), e->ckpt.seeds.end());
+  for (const Entry& e : entries) {
+    if (!e.problem.empty()) continue;
+    ++t.readable;
+    for (const SampleRange& r : e.ckpt.ranges) {
+      // An open-ended range (an old merged file) holds as many samples as its file.
+      const std::uint64_t count = r.count == SampleRange::kOpenCount ? e.ckpt.spp : r.count;
+      add_interval(t.held[{r.seed, r.sampler}], r.first, std::uint64_t(r.first) + count);
+    }
   }
+  for (const auto& [key, intervals] : t.held)
+    for (const auto& [first, end] : intervals) t.spp += end - first;
   return t;
+}
+
+std::string ranges_text(const std::vector<SampleRange>& ranges) {
+  std::string out;
+  for (const SampleRange& r : ranges) out += (out.empty() ? "" : "; ") + r.describe();
+  return out;
 }
 
 void print_entries(const std::vector<Entry>& entries) {
   const Entry* first = nullptr;
-  std::map<std::uint32_t, std::string> seen;  // seed -> the first single-render checkpoint holding it
+  std::vector<std::pair<SampleRange, std::string>> seen;  // ranges of the checkpoints listed so far
   for (const Entry& e : entries) {
     if (!e.problem.empty()) {
       fmt::print("  {}  unreadable: {}\n", e.name, e.problem);
       continue;
     }
     const Checkpoint& c = e.ckpt;
-    const std::set<std::uint32_t> seeds(c.seeds.begin(), c.seeds.end());
-    std::string note = c.seeds.size() > 1 ? "  merged" : "";
+    std::string note = c.ranges.size() > 1 ? "  merged" : "";
     if (first == nullptr) first = &e;
     const std::string refused = mismatch(c, *first);
     if (!refused.empty()) note += "  merge would refuse it: " + refused;
-    if (c.seeds.size() == 1) {
-      auto [at, fresh] = seen.emplace(c.seeds[0], e.name);
-      if (!fresh) note += fmt::format("  repeats seed {} of {}", c.seeds[0], at->second);
+    for (const SampleRange& r : c.ranges) {
+      for (const auto& [other, name] : seen)
+        if (r.overlaps(other) && c.ranges.size() == 1) note += fmt::format("  overlaps {}", name);
     }
-    fmt::print("  {}  {} spp  seed{} {}  {}x{}  depth {}  {:.1f} s{}\n", e.name, c.spp, seeds.size() > 1 ? "s" : "",
-               seed_ranges(seeds), c.width, c.height, c.max_depth, c.seconds, note);
+    if (c.ranges.size() == 1) seen.emplace_back(c.ranges[0], e.name);
+    fmt::print("  {}  {} spp  {}  {}x{}  depth {}  {:.1f} s{}\n", e.name, c.spp, ranges_text(c.ranges), c.width,
+               c.height, c.max_depth, c.seconds, note);
   }
+}
+
+// A farm of sample ranges of one seed: the ranges of [0, spp) missing, and the tasks they fall in.
+bool print_missing_ranges(const Intervals& held, const MergeStatusFlags& f) {
+  Intervals missing;
+  std::uint64_t at = 0;
+  for (const auto& [first, end] : held) {
+    if (first >= f.spp) break;
+    if (first > at) missing[at] = first;
+    at = std::max(at, end);
+  }
+  if (at < f.spp) missing[at] = f.spp;
+  std::string text;
+  for (const auto& [first, end] : missing) text += (text.empty() ? "" : ",") + fmt::format("{}..{}", first, end - 1);
+  fmt::print("samples: missing sample indices {}\n", text.empty() ? "none" : text);
+  if (f.tasks > 0) {
+    std::set<std::uint64_t> tasks;
+    for (const auto& [first, end] : missing)
+      for (std::uint64_t i = first * f.tasks / f.spp; i < f.tasks && i * f.spp / f.tasks < end; ++i) tasks.insert(i);
+    fmt::print("tasks: {} of {} done; missing tasks (equal shares of {} spp): {}\n", f.tasks - tasks.size(), f.tasks,
+               f.spp, number_ranges(tasks));
+  }
+  return missing.empty();
+}
+
+// A farm of seeds: the seeds 0..tasks-1 that no checkpoint holds.
+bool print_missing_seeds(const Totals& t, std::uint32_t tasks) {
+  std::set<std::uint64_t> missing, extra;
+  for (std::uint32_t s = 0; s < tasks; ++s) missing.insert(s);
+  for (const auto& [key, intervals] : t.held) {
+    missing.erase(key.first);
+    if (key.first >= tasks) extra.insert(key.first);
+  }
+  fmt::print("tasks: {} of {} done; missing seeds: {}\n", tasks - missing.size(), tasks, number_ranges(missing));
+  if (!extra.empty()) fmt::print("tasks: seeds beyond 0-{} are present too: {}\n", tasks - 1, number_ranges(extra));
+  return missing.empty();
 }
 
 void print_missing(const Totals& t, const MergeStatusFlags& f) {
   bool complete = true;
-  if (f.tasks > 0) {
-    std::set<std::uint32_t> missing;
-    for (std::uint32_t s = 0; s < f.tasks; ++s)
-      if (t.seeds.count(s) == 0) missing.insert(s);
-    std::size_t extra = 0;
-    for (std::uint32_t s : t.seeds) extra += s >= f.tasks ? 1 : 0;
-    fmt::print("tasks: {} of {} done; missing seeds: {}\n", f.tasks - missing.size(), f.tasks, seed_ranges(missing));
-    if (extra > 0) fmt::print("tasks: {} seed(s) beyond 0-{} are present too\n", extra, f.tasks - 1);
-    complete = complete && missing.empty();
-  }
+  const bool one_sequence = t.held.size() == 1 && f.spp > 0;
+  if (one_sequence) complete = print_missing_ranges(t.held.begin()->second, f);
+  if (!one_sequence && f.tasks > 0) complete = print_missing_seeds(t, f.tasks);
   if (f.spp > 0) {
     const std::uint64_t left = t.spp >= f.spp ? 0 : f.spp - t.spp;
     fmt::print("samples: {} of {} spp done; {} spp missing\n", t.spp, f.spp, left);
@@ -137,7 +186,8 @@ void print_missing(const Totals& t, const MergeStatusFlags& f) {
 
 void add_merge_status_flags(CLI::App& c, MergeStatusFlags& f) {
   c.add_option("--status", f.dir, "List the checkpoints in this folder and what is missing (no merge)");
-  c.add_option("--tasks", f.tasks, "With --status: the seeds 0..N-1 expected")->check(CLI::Range(1u, 1u << 24));
+  c.add_option("--tasks", f.tasks, "With --status: the tasks expected (seeds 0..N-1, or N shares of --expect-spp)")
+      ->check(CLI::Range(1u, 1u << 24));
   c.add_option("--expect-spp", f.spp, "With --status: the samples per pixel expected in all")
       ->check(CLI::Range(1u, 1u << 30));
 }
@@ -145,8 +195,10 @@ void add_merge_status_flags(CLI::App& c, MergeStatusFlags& f) {
 int run_merge_status(const MergeStatusFlags& f) {
   const std::vector<Entry> entries = read_folder(f.dir);
   const Totals t = count_samples(entries);
+  std::set<std::uint64_t> seeds;
+  for (const auto& [key, intervals] : t.held) seeds.insert(key.first);
   fmt::print("{}: {} checkpoints ({} unreadable), {} spp, seeds {}\n", f.dir, entries.size(),
-             entries.size() - t.readable, t.spp, seed_ranges(t.seeds));
+             entries.size() - t.readable, t.spp, number_ranges(seeds));
   print_entries(entries);
   print_missing(t, f);
   return 0;

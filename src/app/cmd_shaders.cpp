@@ -44,7 +44,7 @@ void for_each_variant(Each each) {
       {"texel", {{"OT_TEXEL_FETCH", "1"}}},
       {"texel_nospheres", {{"OT_TEXEL_FETCH", "1"}, {"OT_NO_SPHERES", "1"}, {"OT_ROOT_LIST", "0u, 2u, 5u"}}},
   };
-  for (const char* program : {"pathtrace.comp", "raycast.comp"}) {
+  for (const char* program : {"pathtrace.comp", "raycast.comp", "aov.comp"}) {
     for (const auto& [accel, accel_defines] : accels) {
       for (const auto& [read, read_defines] : reads) {
         gpu::Defines defines = accel_defines;
@@ -54,6 +54,9 @@ void for_each_variant(Each each) {
       }
     }
   }
+  // The path tracer with the independent sampler (the other variants use Sobol's).
+  each("pathtrace_octree_texel_independent.comp", "pathtrace.comp",
+       {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}, {"OT_TEXEL_FETCH", "1"}, {"OT_SAMPLER_INDEPENDENT", "1"}});
   // The viewer's display pass: one variant per stage.
   for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) each(stage, stage, {});
 }
