@@ -51,7 +51,7 @@ def octrace_line(rel):
 def normalized(command):
     for name, same in (("SLURM_ARRAY_TASK_ID", "INDEX"), ("JOB_COMPLETION_INDEX", "INDEX"),
                        ("scene", "SCENE"), ("spp", "SPP")):
-        command = re.sub(r"\$\{?" + name + r"\}?\b", "$" + same, command)
+        command = re.sub(r"\b" + name + r"\b", same, command)
     return shlex.split(command)
 
 

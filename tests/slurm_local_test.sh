@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The README's SLURM recipe on a real one-node SLURM cluster (scripts/slurm-local.sh, as
-# root): every array task succeeds according to sacct; the merged image equals the
-# spp-weighted mean of the same seeds rendered here outside SLURM; a task given a scene
+# root): every array task succeeds according to sacct; the tasks' disjoint sample ranges
+# (--first-sample) merge into the image of a single render of all the samples here outside
+# SLURM, to float rounding (relative 1e-5), and merge --status calls the farm complete;
+# a task given a scene
 # that does not exist fails, the merge job never runs and the script says so; no daemon
 # is left running after either run. A stage of scripts/test.sh (it needs root and the
 # slurm-wlm and munge packages, which the script installs).
@@ -47,12 +49,10 @@ completed=$(grep -c '|octrace-render|COMPLETED|0:0$' "$T/good/sacct.txt" || true
 [ "$completed" -eq $tasks ] || fail "sacct: $completed of $tasks tasks COMPLETED: $(cat "$T/good/sacct.txt")"
 grep -q '|octrace-merge|COMPLETED|0:0$' "$T/good/sacct.txt" || fail "sacct: merge not COMPLETED"
 
-# The reference: the same seeds rendered here, outside SLURM, and their spp-weighted mean.
-for ((i = 0; i < tasks; i++)); do
-  "$O" render "$T/scene.json" --seed $i --spp $spp --out "$T/ref-$i.pfm" -q || fail "reference render $i"
-done
+# The reference: one render of all the samples here, outside SLURM.
+"$O" render "$T/scene.json" --spp $((tasks * spp)) --out "$T/ref.pfm" -q || fail "reference render"
 "$O" merge "$T/good/final.ckpt" --out "$T/final.pfm" 2> /dev/null || fail "final.ckpt does not read back"
-/usr/bin/python3 - "$T" $tasks $spp << 'PY' || fail "merged image differs from the spp-weighted mean of the seeds"
+/usr/bin/python3 - "$T" << 'PY' || fail "the merged image differs from the single render"
 import sys
 import numpy as np
 def pfm(path):
@@ -62,15 +62,13 @@ def pfm(path):
         scale = float(f.readline())
         data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
     return data.reshape(h, w, 3).astype(np.float64)
-T, tasks, spp = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-mean = sum(spp * pfm(f"{T}/ref-{i}.pfm") for i in range(tasks)) / (spp * tasks)
-final = pfm(f"{T}/final.pfm")
-err = np.abs(final - mean).max() / max(np.abs(mean).max(), 1e-30)
-print(f"merged vs spp-weighted mean of {tasks} seeds: max relative difference {err:.2e}")
-distinct = min(np.abs(pfm(f"{T}/ref-0.pfm") - pfm(f"{T}/ref-{i}.pfm")).max() for i in range(1, tasks))
-assert distinct > 0, "two seeds gave the same image"
-sys.exit(0 if err <= 1e-5 else 1)
+final, ref = pfm(sys.argv[1] + "/final.pfm"), pfm(sys.argv[1] + "/ref.pfm")
+err = (np.abs(final - ref) / np.maximum(np.abs(ref), 1e-3 * ref.max())).max()
+print(f"merged shards vs a single render: max relative difference {err:.2e}")
+sys.exit(0 if err <= 1e-5 and ref.max() > 0 else 1)
 PY
+"$O" merge --status "$T/good" --tasks $tasks --expect-spp $((tasks * spp)) > "$T/status" || fail "merge --status"
+grep -qx complete "$T/status" || fail "merge --status does not call the farm complete: $(cat "$T/status")"
 
 echo "-- task 2 fails: the merge must never run"
 if "$root/scripts/slurm-local.sh" --octrace "$O" --scene "$T/scene.json" --tasks $tasks --spp $spp \

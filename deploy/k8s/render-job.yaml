@@ -1,5 +1,6 @@
 # octrace on Kubernetes: the SLURM recipe (deploy/slurm) as an Indexed Job whose pod i
-# renders the scene with seed i into part-i.exr (+ .ckpt) on a shared volume, and a merge
+# renders samples i*SPP .. (i+1)*SPP-1 of the scene into part-i.exr (+ .ckpt) on a shared
+# volume, and a merge
 # Job that combines the checkpoints into final.exr. The flags are render-part.sbatch's and
 # merge.sbatch's. Needs an image with octrace on PATH (for instance the bundle from
 # scripts/bundle.sh) and a ReadWriteMany claim "octrace-shared" holding the scene and its
@@ -37,7 +38,7 @@ spec:
               value: "64"
           command: ["/bin/sh", "-c"]
           args:
-            - octrace render "$SCENE" --seed "$JOB_COMPLETION_INDEX" --spp "$SPP" --out "part-$JOB_COMPLETION_INDEX.exr" -q
+            - octrace render "$SCENE" --first-sample "$((JOB_COMPLETION_INDEX * SPP))" --spp "$SPP" --out "part-$JOB_COMPLETION_INDEX.exr" -q
           volumeMounts:
             - name: shared
               mountPath: /data
