@@ -11,7 +11,7 @@
 # and summary.md; steps.tsv has each step's exit status and seconds. A failed step is
 # recorded and the check goes on. docs/gpu-check.md says how to use it.
 # Usage: gpu-check.sh [OUT]   (default gpu-check-HOST-UTCTIME)
-#   OCTRACE_GPU_CHECK_TINY=1  tiny sizes and times (tests it on llvmpipe in about 1.5 minutes)
+#   OCTRACE_GPU_CHECK_TINY=1  tiny sizes and times (tests it on llvmpipe in about a minute)
 #   OCTRACE, OCTRACE_SHARE    the binary and share/octrace (default: beside this script)
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -19,7 +19,7 @@ octrace=${OCTRACE:-$here/octrace}
 share=${OCTRACE_SHARE:-$here/../share/octrace}
 out=${1:-gpu-check-$(hostname -s)-$(date -u +%Y%m%dT%H%M%SZ)}
 if [ "${OCTRACE_GPU_CHECK_TINY:-0}" = 1 ]; then
-  size=32 render_seconds=15 rays=4096 repeat=1 frames_a=2 frames_b=30
+  size=32 render_seconds=4 rays=4096 repeat=1 frames_a=2 frames_b=30
   bench=(--quick --size 32x32 --spp 1 --budget 2 --scenes bunny --no-scaling --no-embree --no-cpu-raycast --diffuse-rays 4096 --repeat 1 --no-plots)
 else
   size=600 render_seconds=40 rays=1048576 repeat=3 frames_a=30 frames_b=230
@@ -60,12 +60,20 @@ system_info() {
   return 0
 }
 
-# render: each thesis scene for a fixed time (SIGINT keeps the image and the statistics).
+# render: each thesis scene for a fixed time of rendering, counted from its first progress
+# line (after loading, building and compiling); SIGINT then keeps the image and statistics.
 render_scene() {
-  timeout -s INT -k 30 "$render_seconds" "$octrace" render "$share/scenes/cornell-$1.json" --width "$size" \
-    --height "$size" --spp 16777216 --out "$out/render-$1.png" --stats "$out/render-$1.json" -q
-  local rc=$?
-  [ "$rc" -eq 124 ] && [ -s "$out/render-$1.json" ] && return 0  # stopped on time, as meant
+  local log=$out/render-$1.progress pid rc
+  "$octrace" render "$share/scenes/cornell-$1.json" --width "$size" --height "$size" --spp 16777216 \
+    --out "$out/render-$1.png" --stats "$out/render-$1.json" 2> "$log" &
+  pid=$!
+  while kill -0 "$pid" 2> /dev/null && ! grep -q '^render: ' "$log"; do sleep 0.2; done
+  sleep "$render_seconds"
+  kill -INT "$pid" 2> /dev/null
+  wait "$pid"
+  rc=$?
+  tail -n 2 "$log"
+  [ "$rc" -eq 130 ] && [ -s "$out/render-$1.json" ] && return 0  # stopped on time, as meant
   return "$rc"
 }
 
@@ -120,7 +128,7 @@ export octrace share out size render_seconds rays repeat frames_a frames_b
 export -f since system_info render_scene raycast_scene viewer_rate
 step system 30 system_info
 step shaders 120 "$octrace" shaders --compile
-for s in "${scenes[@]}"; do step "render-$s" $((render_seconds + 60)) render_scene "$s"; done
+for s in "${scenes[@]}"; do step "render-$s" $((render_seconds + 120)) render_scene "$s"; done
 for s in "${scenes[@]}"; do
   for r in primary diffuse; do step "raycast-$s-$r" 60 raycast_scene "$s" "$r"; done
 done

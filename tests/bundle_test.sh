@@ -48,7 +48,9 @@ OCTRACE_GPU_CHECK_TINY=1 "$bundle/bin/gpu-check.sh" check > "$T/check.log" 2>&1 
 awk 'NR > 1 && $2 != 0 {print "FAIL: gpu-check step " $1 " exited " $2; bad = 1} END {exit bad}' check/steps.tsv ||
   failures=$((failures + 1))
 [ "$(awk 'NR > 1' check/steps.tsv | wc -l)" -eq 16 ] || fail "gpu-check ran $(awk 'NR > 1' check/steps.tsv | wc -l) steps, not 16"
-grep -q '^- OpenGL: 20 programs built by .* on EGL' check/summary.md || fail "no driver line in the summary"
+# Every variant `shaders --dump` writes, built by the driver (the display's two stages as one program).
+programs=$(($("$bundle/bin/octrace" shaders --dump "$T/dump" | wc -l) - 1))
+grep -q "^- OpenGL: $programs programs built by .* on EGL" check/summary.md || fail "no driver line for $programs programs"
 for s in bunny deer hubble dragon; do
   grep -Eq "^\| $s \| 32x32 \| [0-9]+ \| [0-9.]+ \| octree \|$" check/summary.md || fail "no render row for $s"
   grep -q '"accel": "bvh"' "check/raycast-$s-diffuse.json" || fail "no BVH ray cast of $s"
