@@ -35,7 +35,7 @@ add_executable(octrace_cpu_tests
   shader_source_test.cpp
 )
 target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main PkgConfig::STB)
-gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
 # The fuzzers' kept corpora and crashers, and the bad files of tests/data/bad, through the
 # product's loaders (FUZZING.md); also run under AddressSanitizer + UBSan.
@@ -58,7 +58,7 @@ if(NOT OCTRACE_SANITIZE)
     scale_test.cpp
   )
   target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main)
-  gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
   # Every shader program variant, expanded as the driver sees it, through glslangValidator.
   if(GLSLANG_VALIDATOR)
@@ -75,6 +75,33 @@ if(NOT OCTRACE_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
   set_tests_properties(cli.end_to_end PROPERTIES LABELS gpu TIMEOUT 600)
+
+  # merge --status: a farm's progress from its folder of checkpoints.
+  add_test(NAME cli.merge_status
+           COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/merge_status_test.sh)
+  set_tests_properties(cli.merge_status PROPERTIES LABELS gpu TIMEOUT 300)
+
+  # The README's SLURM and Kubernetes recipes: its lines are the scripts' own, the
+  # manifest is valid YAML with the batch scripts' flags.
+  add_test(NAME deploy.recipes COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}
+                                       /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py)
+  set_tests_properties(deploy.recipes PROPERTIES LABELS cpu)
+
+  # get-assets.sh's web path against a local HTTP server.
+  add_test(NAME assets.web_path COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}
+                                        bash ${CMAKE_CURRENT_SOURCE_DIR}/assets_web_test.sh)
+  set_tests_properties(assets.web_path PROPERTIES LABELS cpu SKIP_RETURN_CODE 77)
+
+  # cmake --install and the .deb (cpack, dpkg-shlibdeps), each rendering the default scene.
+  add_test(NAME install.deb COMMAND ${CMAKE_COMMAND} -E env BUILD=${PROJECT_BINARY_DIR} ROOT=${PROJECT_SOURCE_DIR}
+                                    bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh)
+  set_tests_properties(install.deb PROPERTIES LABELS gpu TIMEOUT 300)
+
+  # The relocatable bundle (scripts/bundle.sh) and, from it, the real-GPU check on llvmpipe.
+  add_test(NAME install.bundle COMMAND ${CMAKE_COMMAND} -E env BUILD=${PROJECT_BINARY_DIR} ROOT=${PROJECT_SOURCE_DIR}
+                                       bash ${CMAKE_CURRENT_SOURCE_DIR}/bundle_test.sh)
+  set_tests_properties(install.bundle PROPERTIES LABELS gpu TIMEOUT 600 SKIP_RETURN_CODE 77)
 
   # Bad input of every kind (tests/data/bad and more): one-line errors or renders with
   # warnings, never a crash, a hang or a silently black image.
@@ -119,10 +146,10 @@ endif()
 # quick octree sweep end to end on the GPU, checked for structure, not speed.
 add_executable(octrace_bench_tests bench_unit_test.cpp image_metrics_test.cpp)
 target_link_libraries(octrace_bench_tests PRIVATE octrace_bench octrace_test_support GTest::gtest_main)
-gtest_discover_tests(octrace_bench_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(octrace_bench_tests PROPERTIES LABELS cpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 if(NOT OCTRACE_SANITIZE)
   add_test(NAME bench.quick
            COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_test.sh)
-  set_tests_properties(bench.quick PROPERTIES LABELS gpu TIMEOUT 900)
+  set_tests_properties(bench.quick PROPERTIES LABELS gpu TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

@@ -12,6 +12,11 @@ trap 'rm -rf "$T"' EXIT
 . "$(dirname "$0")/lib.sh"
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
+# The four thesis scenes' models; one that scripts/get-assets.sh could not bring skips this.
+for m in deer/deer_1508.obj space/hubble_nasa_7672.obj dragon/dragon_100k.obj; do
+  why=$(awk -F'\t' -v m="$m" '$1 == m {print $2}' "$ROOT/assets/models/UNAVAILABLE" 2> /dev/null)
+  [ -z "$why" ] || { echo "octrace-test: unavailable asset: $m: $why"; exit 77; }
+done
 
 expect_error "bad size" "--size" "$O" bench --size 600 --no-plots
 expect_error "unknown accelerator" "unknown accelerator \"kdtree\"" "$O" bench --accels kdtree --no-plots
