@@ -26,7 +26,8 @@ target_link_libraries(octrace_core
 set(OCTRACE_SHADERS
   prelude.glsl layout.h buffers.glsl rng.glsl sampling.glsl normals.glsl intersect.glsl accel.glsl
   leaf.glsl shift_stack.glsl trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
-  pathtrace.comp raycast.comp tonemap.glsl display_resolve.comp display.vert display.frag)
+  pathtrace.comp raycast.comp tonemap.glsl display_resolve.comp display.vert display.frag
+  microfacet.glsl pbr.glsl)
 set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)
 list(TRANSFORM OCTRACE_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/ OUTPUT_VARIABLE shader_paths)
 list(JOIN OCTRACE_SHADERS "," shader_list)

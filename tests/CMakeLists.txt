@@ -32,6 +32,8 @@ add_executable(octrace_cpu_tests
   image_test.cpp
   checkpoint_test.cpp
   shader_source_test.cpp
+  microfacet_test.cpp
+  pbr_test.cpp
 )
 target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main PkgConfig::STB)
 gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

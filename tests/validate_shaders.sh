@@ -12,4 +12,10 @@ while read -r file; do
   count=$((count + 1))
 done < "$dir/list"
 [ "$count" -eq 21 ] || { echo "expected 21 program variants, got $count"; exit 1; }
-echo "glslangValidator accepted all $count program variants"
+# Shared files that no product program includes yet, through the check shaders of
+# tests/shaders (their #include lines resolved by glslangValidator itself, OpenGL rules).
+here=$(cd "$(dirname "$0")" && pwd)
+for check in "$here"/shaders/*.comp; do
+  "$GLSLANG" -G -S comp -I"$here/../src/shaders" -o "$dir/check.spv" "$check" > "$dir/log" 2>&1 || { echo "glslangValidator rejected $(basename "$check"):"; cat "$dir/log"; exit 1; }
+done
+echo "glslangValidator accepted all $count program variants and the check shaders"
