@@ -15,6 +15,8 @@ add_library(octrace_core STATIC
   accel/ray_work.cpp
   accel/ray_sets.cpp
   image/image.cpp
+  scene/environment.cpp
+  image/texture.cpp
   render/checkpoint.cpp
 )
 target_include_directories(octrace_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
@@ -27,7 +29,8 @@ set(OCTRACE_SHADERS
   prelude.glsl layout.h buffers.glsl rng.glsl sampling.glsl normals.glsl intersect.glsl accel.glsl
   leaf.glsl shift_stack.glsl trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
   pathtrace.comp raycast.comp tonemap.glsl display_resolve.comp display.vert display.frag
-  microfacet.glsl pbr.glsl)
+  microfacet.glsl pbr.glsl environment.glsl environment_buffer.glsl
+  texture.glsl texture_buffers.glsl)
 set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)
 list(TRANSFORM OCTRACE_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/ OUTPUT_VARIABLE shader_paths)
 list(JOIN OCTRACE_SHADERS "," shader_list)

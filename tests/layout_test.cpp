@@ -85,11 +85,34 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(FrameParams, pad1),
     OT_MEMBER(FrameParams, pad2),
     {"FrameParams.accel_root_list[0]", {offsetof(gpu::FrameParams, accel_root_list), sizeof(gpu::FrameParams)}},
+    OT_MEMBER(EnvironmentParams, width),
+    OT_MEMBER(EnvironmentParams, height),
+    OT_MEMBER(EnvironmentParams, marginal_offset),
+    OT_MEMBER(EnvironmentParams, conditional_offset),
+    OT_MEMBER(EnvironmentParams, intensity),
+    OT_MEMBER(EnvironmentParams, cos_rotation),
+    OT_MEMBER(EnvironmentParams, sin_rotation),
+    OT_MEMBER(EnvironmentParams, inv_integral),
+    OT_MEMBER(TextureDesc, offset),
+    OT_MEMBER(TextureDesc, width),
+    OT_MEMBER(TextureDesc, height),
+    OT_MEMBER(TextureDesc, levels),
+    OT_MEMBER(TextureDesc, wrap_s),
+    OT_MEMBER(TextureDesc, wrap_t),
+    OT_MEMBER(TextureDesc, flags),
+    OT_MEMBER(TextureDesc, pad),
+    OT_MEMBER(TextureRef, texture),
+    OT_MEMBER(TextureRef, rotation),
+    OT_MEMBER(TextureRef, uv_offset),
+    OT_MEMBER(TextureRef, uv_scale),
+    OT_MEMBER(TextureRef, texcoord),
+    OT_MEMBER(TextureRef, pad),
 };
 
 // One unsized array per struct type (named a_<struct>), all read so that every member is active.
-const char* kStructs[] = {"Triangle",   "TriangleNormals", "Sphere",   "Material",  "Light",
-                          "OctreeNode", "BvhNode",         "RayQuery", "HitRecord", "FrameParams"};
+const char* kStructs[] = {"Triangle",          "TriangleNormals", "Sphere",    "Material",  "Light",
+                          "OctreeNode",        "BvhNode",         "RayQuery",  "HitRecord", "FrameParams",
+                          "EnvironmentParams", "TextureDesc",     "TextureRef"};
 
 std::string probe_source() {
   std::string src = "#version 430\nlayout(local_size_x = 1) in;\n";
@@ -103,12 +126,13 @@ std::string probe_source() {
   return src;
 }
 
-// A probe's read of one member (expression `object`.`member`) as a uint; vec3 members need a
-// component for float().
+// A probe's read of one member (expression `object`.`member`) as a uint; vec3 (and vec2)
+// members need a component for float().
 std::string probe_read(const std::string& object, const std::string& member) {
-  static const std::set<std::string> vec3s = {
-      "v0",  "e1",           "e2",          "center",    "albedo", "emission",   "bmin",      "bmax",     "origin",
-      "dir", "cam_position", "cam_forward", "cam_right", "cam_up", "background", "accel_min", "accel_max"};
+  static const std::set<std::string> vec3s = {"v0",           "e1",          "e2",        "center",  "albedo",
+                                              "emission",     "bmin",        "bmax",      "origin",  "dir",
+                                              "cam_position", "cam_forward", "cam_right", "cam_up",  "background",
+                                              "accel_min",    "accel_max",   "uv_offset", "uv_scale"};
   bool vector = vec3s.count(member) || member.find('[') != std::string::npos;  // arrays are of uvec4
   return "floatBitsToUint(float(" + object + "." + member + (vector ? ".x" : "") + "))";
 }
@@ -202,6 +226,25 @@ TEST(Layout, FrameParamsUniformBlockMatches) {
   glGetProgramResourceiv(program, GL_UNIFORM_BLOCK, glGetProgramResourceIndex(program, GL_UNIFORM_BLOCK, "ParamBlock"),
                          1, &size_prop, 1, nullptr, &size);
   EXPECT_EQ(static_cast<std::size_t>(size), sizeof(gpu::FrameParams));
+  glDeleteProgram(program);
+}
+
+// environment_buffer.glsl's block: env_data[] begins right after the EnvironmentParams
+// header, as environment.cpp packs it.
+TEST(Layout, EnvironmentBufferDataFollowsItsHeader) {
+  test::gl();
+  std::string src = "#version 430\nlayout(local_size_x = 1) in;\n" + std::string(gpu::shader_text("layout.h")) +
+                    std::string(gpu::shader_text("environment_buffer.glsl")) +
+                    "layout(std430, binding = 0) buffer Out { uint sink[]; };\n"
+                    "void main() { sink[0] = env.width + floatBitsToUint(env_data[gl_GlobalInvocationID.x]); }\n";
+  GLuint program = link_probe(src);
+  ASSERT_NE(program, 0u);
+  GLuint index = glGetProgramResourceIndex(program, GL_BUFFER_VARIABLE, "env_data[0]");
+  ASSERT_NE(index, GL_INVALID_INDEX);
+  const GLenum prop = GL_OFFSET;
+  GLint offset = -1;
+  glGetProgramResourceiv(program, GL_BUFFER_VARIABLE, index, 1, &prop, 1, nullptr, &offset);
+  EXPECT_EQ(static_cast<std::size_t>(offset), sizeof(gpu::EnvironmentParams));
   glDeleteProgram(program);
 }
 

@@ -178,6 +178,63 @@ struct HitRecord {
   float v;
 };
 
+// ---- Materials, environment light and textures (pbr.glsl, environment.glsl, texture.glsl),
+// not bound by any program yet.
+#define OT_BINDING_ENVIRONMENT 13  // EnvironmentParams, then env_data[] (environment_buffer.glsl)
+#define OT_BINDING_TEXELS 14       // packed RGBA8 texels of every texture and mip level
+#define OT_BINDING_TEXTURES 15     // TextureDesc per texture
+
+// The environment map's header; env_data[] follows it in the same buffer: radiance as r, g,
+// b floats per texel (row-major, top row first), then the marginal CDF over rows (height + 1
+// floats, from 0 to 1) at marginal_offset, then one CDF per row (width + 1 floats each) at
+// conditional_offset (environment.cpp builds them, environment.glsl reads them).
+struct EnvironmentParams {
+  uint width;
+  uint height;
+  uint marginal_offset;
+  uint conditional_offset;
+  float intensity;
+  float cos_rotation;  // of rotate_deg, about +y, counter-clockwise seen from above
+  float sin_rotation;
+  float inv_integral;  // 1 / mean of luminance x sin(theta) over the texels; 0: a black map
+};
+
+// Textures (image/texture.h packs them, texture.glsl reads them): every level of every
+// texture in one buffer of RGBA8 texels (r in the low byte), level after level, each row-major
+// with the image's top row first (glTF's uv (0, 0) is its top-left corner).
+#define OT_WRAP_REPEAT 0u
+#define OT_WRAP_CLAMP 1u
+#define OT_WRAP_MIRROR 2u
+#define OT_TEXTURE_SRGB 1u  // TextureDesc.flags: rgb holds sRGB-encoded values (alpha is linear)
+#define OT_NO_TEXTURE 0xffffffffu
+
+struct TextureDesc {
+  uint offset;  // the first texel of level 0
+  uint width;   // of level 0; level l is max(1, width >> l) x max(1, height >> l)
+  uint height;
+  uint levels;
+  uint wrap_s;  // OT_WRAP_*
+  uint wrap_t;
+  uint flags;  // OT_TEXTURE_*
+  uint pad;
+};
+
+#ifdef __cplusplus
+using glm::vec2;
+#endif
+
+// A material's use of a texture: which one, and KHR_texture_transform's uv' = uv_offset +
+// R(rotation) (uv_scale * uv), R = [cos sin; -sin cos] (rotation in radians, counter-clockwise
+// in uv space as the extension defines it); texcoord picks TEXCOORD_n.
+struct TextureRef {
+  uint texture;  // index into TextureDesc[], or OT_NO_TEXTURE
+  float rotation;
+  vec2 uv_offset;
+  vec2 uv_scale;
+  uint texcoord;
+  uint pad;
+};
+
 #ifdef __cplusplus
 }  // namespace ot::gpu
 #endif

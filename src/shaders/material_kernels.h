@@ -2,6 +2,8 @@
 // C++ inside these structs (as kernels.h does for the path tracer's files), so the tests
 // run the very code the GPU runs.
 #pragma once
+#include <span>
+
 #include "shaders/kernels.h"
 
 // The includes below are code, in the order the shaders include them: clang-format keeps out.
@@ -12,6 +14,20 @@ namespace ot::glsl {
 struct MaterialFunctions : Functions {
 #include "microfacet.glsl"
 #include "pbr.glsl"
+};
+
+// The environment light over its buffer (environment_buffer.glsl in GLSL).
+struct EnvironmentKernel : Functions {
+  EnvironmentParams env{};
+  std::span<const float> env_data;
+#include "environment.glsl"
+};
+
+// Texture lookups over the packed texels (texture_buffers.glsl in GLSL).
+struct TextureKernel : Functions {
+  std::span<const uint> texels;
+  std::span<const TextureDesc> textures;
+#include "texture.glsl"
 };
 
 }  // namespace ot::glsl

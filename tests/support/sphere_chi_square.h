@@ -35,6 +35,35 @@ private:
   std::uniform_real_distribution<double> dist_{0.0, 1.0};
 };
 
+// Chi-square of counts against expected fractions (of `samples`), cells expecting fewer
+// than 5 pooled; many samples where nothing is expected fail outright.
+inline ChiSquareResult pooled_chi_square(const std::vector<double>& observed, const std::vector<double>& expected,
+                                         int samples) {
+  ChiSquareResult r;
+  double pooled_o = 0.0, pooled_e = 0.0;
+  int used = 0;
+  for (std::size_t c = 0; c < observed.size(); ++c) {
+    double e = expected[c] * samples;
+    if (e < 5.0) {
+      pooled_o += observed[c];
+      pooled_e += e;
+      continue;
+    }
+    r.chi2 += (observed[c] - e) * (observed[c] - e) / e;
+    ++used;
+  }
+  if (pooled_e >= 5.0) {
+    r.chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e;
+    ++used;
+  } else if (pooled_o > 20.0) {
+    r.chi2 += 1e9;
+  }
+  r.dof = std::max(1, used - 1);
+  const double k = r.dof, z = 4.265;  // the normal quantile at 1 - 1e-5
+  r.critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k)), 3.0);
+  return r;
+}
+
 // sample: a direction or nothing (a failed sample); pdf: its density per solid angle.
 inline ChiSquareResult sphere_chi_square(const std::function<std::optional<glm::vec3>(Uniforms&)>& sample,
                                          const std::function<double(glm::vec3)>& pdf, int samples, int n_theta = 40,
@@ -74,28 +103,9 @@ inline ChiSquareResult sphere_chi_square(const std::function<std::optional<glm::
     int t = std::min(n_theta - 1, static_cast<int>(theta / dt)), p = std::min(n_phi - 1, static_cast<int>(phi / dp));
     observed[t * n_phi + p] += 1.0;
   }
-  double pooled_o = 0.0, pooled_e = 0.0;
-  int used = 0;
-  for (int c = 0; c <= cells; ++c) {
-    double e = expected[c] * samples;
-    if (e < 5.0) {
-      pooled_o += observed[c];
-      pooled_e += e;
-      continue;
-    }
-    r.chi2 += (observed[c] - e) * (observed[c] - e) / e;
-    ++used;
-  }
-  if (pooled_e >= 5.0) {
-    r.chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e;
-    ++used;
-  } else if (pooled_o > 20.0) {
-    r.chi2 += 1e9;  // many samples where the density says there are none
-  }
-  r.dof = std::max(1, used - 1);
-  const double k = r.dof, z = 4.265;  // the normal quantile at 1 - 1e-5
-  r.critical = k * std::pow(1.0 - 2.0 / (9.0 * k) + z * std::sqrt(2.0 / (9.0 * k)), 3.0);
-  return r;
+  ChiSquareResult pooled = pooled_chi_square(observed, expected, samples);
+  pooled.density_integral = r.density_integral;
+  return pooled;
 }
 
 }  // namespace ot::test
