@@ -11,7 +11,7 @@
 namespace ot::glsl {
 namespace {
 
-MaterialFunctions f;
+MicrofacetFunctions f;
 
 const float kAlphas[] = {0.05f, 0.2f, 0.5f, 1.0f};
 

@@ -2,9 +2,11 @@
 // transmission from both sides, clear coat on its own normal), sample weights are
 // pbr_eval / pbr_pdf, reflection is reciprocal, nothing is NaN or negative on a grid that
 // includes grazing angles and roughness 0, roughness 0 is a clean delta, white dielectrics
-// do not create energy, and a white metal's directional albedo matches a quadrature of the
-// textbook GGX formulas (double precision, independent of the shader code) within 1 %.
-// The last test prints the single-scatter energy loss averaged over directions.
+// do not create energy, single-scattering GGX's directional albedo (sampled) matches a
+// quadrature of the textbook formulas (double precision, independent of the shader code)
+// within 1 %, as does the energy table, and with the multiple-scattering term a white metal
+// reflects all energy (the white furnace) within 1 %. SingleScatterEnergyLoss prints the
+// energy single scattering loses, averaged over directions.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -245,29 +247,44 @@ double reference_albedo(double cos_o, double alpha) {
   return sum * dt * dp;
 }
 
-// The mean sample weight of pbr_sample for a white metal seen from wo.
-double sampled_albedo(float cos_o, float roughness, int n, test::Uniforms& u) {
-  PbrParams m = material(vec3(1.0f), 1.0f, roughness);
+// The mean weight G2 / G1 of visible-normal samples (microfacet.glsl alone): the
+// single-scattering albedo of a white GGX metal seen from wo.
+double sampled_single_scatter(float cos_o, float roughness, int n, test::Uniforms& u) {
+  const float alpha = roughness * roughness;
   vec3 wo(std::sqrt(1.0f - cos_o * cos_o), 0.0f, cos_o);
   double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += double(f.pbr_sample(m, kUp, wo, u.next3()).weight.x);
+  for (int i = 0; i < n; ++i) {
+    vec3 h = f.ggx_sample_vndf(wo, alpha, u.next2());
+    vec3 wi = 2.0f * glm::dot(wo, h) * h - wo;
+    if (wi.z > 0.0f) sum += double(f.ggx_g2(cos_o, wi.z, alpha) / f.ggx_g1(cos_o, alpha));
+  }
   return sum / n;
 }
 
-TEST(Pbr, MetalAlbedoMatchesQuadrature) {
+// The mean sample weight of pbr_sample for a metal seen from wo.
+double sampled_albedo(vec3 base, float cos_o, float roughness, int n, test::Uniforms& u, int channel = 0) {
+  PbrParams m = material(base, 1.0f, roughness);
+  vec3 wo(std::sqrt(1.0f - cos_o * cos_o), 0.0f, cos_o);
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += double(f.pbr_sample(m, kUp, wo, u.next3()).weight[channel]);
+  return sum / n;
+}
+
+TEST(Pbr, SingleScatterAlbedoMatchesQuadrature) {
   test::Uniforms u(12);
   for (float r : {0.3f, 0.5f, 0.75f, 1.0f}) {
     for (float deg : {0.0f, 30.0f, 60.0f, 80.0f}) {
       float cos_o = std::cos(glm::radians(deg));
       double ref = reference_albedo(double(cos_o), double(r) * double(r));
-      EXPECT_NEAR(sampled_albedo(cos_o, r, 200000, u), ref, 0.01 * ref) << "roughness " << r << " theta " << deg;
+      EXPECT_NEAR(sampled_single_scatter(cos_o, r, 200000, u), ref, 0.01 * ref)
+          << "roughness " << r << " theta " << deg;
     }
   }
 }
 
 // The albedo averaged over cosine-weighted directions, E_avg = 2 int E(mu) mu dmu, by
 // quadrature and by sampling wo as well; 1 - E_avg is the energy single scattering loses.
-TEST(Pbr, SingleScatterEnergyLossOfWhiteMetal) {
+TEST(Pbr, SingleScatterEnergyLoss) {
   test::Uniforms u(13);
   for (float r : {0.25f, 0.5f, 0.75f, 1.0f}) {
     const int n_mu = 32;
@@ -278,14 +295,42 @@ TEST(Pbr, SingleScatterEnergyLossOfWhiteMetal) {
     }
     double mc = 0.0;
     const int n = 400000;
-    for (int i = 0; i < n; ++i) {
-      float mu = std::sqrt(u.next());
-      mc += sampled_albedo(std::max(mu, 1e-4f), r, 1, u) / n;
-    }
+    for (int i = 0; i < n; ++i) mc += sampled_single_scatter(std::max(std::sqrt(u.next()), 1e-4f), r, 1, u) / n;
     std::printf("white GGX metal, roughness %.2f: E_avg %.4f (quadrature) %.4f (sampled), energy loss %.1f %%\n",
                 double(r), quad, mc, 100.0 * (1.0 - quad));
     EXPECT_NEAR(mc, quad, 0.01 * quad) << r;
     EXPECT_LT(quad, 1.0);
+  }
+}
+
+// scene/ggx_energy's table against the quadrature, at its nodes and for E_avg.
+TEST(Pbr, EnergyTableMatchesQuadrature) {
+  const int n = OT_GGX_ENERGY_N;
+  for (int a : {4, 12, 20, 31}) {
+    double alpha = double(a) / (n - 1);
+    for (int m : {1, 8, 16, 31}) {
+      double ref = reference_albedo(double(m) / (n - 1), alpha);
+      EXPECT_NEAR(f.ggx_energy[a * n + m], ref, 5e-3 * ref) << a << " " << m;
+      EXPECT_NEAR(f.ggx_energy_albedo(float(m) / (n - 1), float(alpha)), ref, 5e-3 * ref);
+    }
+    double avg = 0.0;
+    for (int i = 0; i < 32; ++i) avg += 2.0 * reference_albedo((i + 0.5) / 32, alpha) * (i + 0.5) / 32 / 32;
+    EXPECT_NEAR(f.ggx_energy_average(float(alpha)), avg, 5e-3 * avg) << a;
+  }
+}
+
+// The white furnace of a metal: with the multiple-scattering term, a white metal reflects
+// everything from every direction (within 1 %); a coloured one reflects less than white.
+TEST(Pbr, WhiteMetalReflectsAllEnergy) {
+  test::Uniforms u(14);
+  for (float r : {0.1f, 0.3f, 0.5f, 0.75f, 1.0f}) {
+    for (float deg : {0.0f, 30.0f, 60.0f, 80.0f}) {
+      float cos_o = std::cos(glm::radians(deg));
+      EXPECT_NEAR(sampled_albedo(vec3(1.0f), cos_o, r, 200000, u), 1.0, 0.01) << "roughness " << r << " theta " << deg;
+      double gold = sampled_albedo(vec3(1.0f, 0.8f, 0.3f), cos_o, r, 50000, u, 2);
+      EXPECT_LT(gold, 0.99);
+      EXPECT_GT(gold, sampled_single_scatter(cos_o, r, 50000, u) * 0.29);  // F >= F0 = 0.3
+    }
   }
 }
 

@@ -183,6 +183,13 @@ struct HitRecord {
 #define OT_BINDING_ENVIRONMENT 13  // EnvironmentParams, then env_data[] (environment_buffer.glsl)
 #define OT_BINDING_TEXELS 14       // packed RGBA8 texels of every texture and mip level
 #define OT_BINDING_TEXTURES 15     // TextureDesc per texture
+#define OT_BINDING_GGX_ENERGY 16   // ggx_energy[] (pbr_buffers.glsl): scene/ggx_energy.h's table
+
+// The GGX energy table for multiple-scattering compensation: the directional albedo
+// E(mu, alpha) of a white single-scattering GGX surface on an OT_GGX_ENERGY_N^2 grid,
+// mu = cos(theta_o) and alpha from 0 to 1 in equal steps, at [a * N + m], then the
+// cosine-weighted average E_avg(alpha) at [N * N + a].
+#define OT_GGX_ENERGY_N 32
 
 // The environment map's header; env_data[] follows it in the same buffer: radiance as r, g,
 // b floats per texel (row-major, top row first), then the marginal CDF over rows (height + 1

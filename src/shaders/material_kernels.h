@@ -4,15 +4,21 @@
 #pragma once
 #include <span>
 
+#include "scene/ggx_energy.h"
 #include "shaders/kernels.h"
 
 // The includes below are code, in the order the shaders include them: clang-format keeps out.
 // clang-format off
 namespace ot::glsl {
 
-// GGX and the glTF metallic-roughness BSDF (pure functions).
-struct MaterialFunctions : Functions {
+// GGX alone (pure functions).
+struct MicrofacetFunctions : Functions {
 #include "microfacet.glsl"
+};
+
+// The glTF metallic-roughness BSDF, over the GGX energy table (pbr_buffers.glsl in GLSL).
+struct MaterialFunctions : MicrofacetFunctions {
+  std::span<const float> ggx_energy = ot::ggx_energy_table();
 #include "pbr.glsl"
 };
 

@@ -17,9 +17,12 @@
 //                on the half vector (reflection) or on the coat normal (transmission);
 //                specular_c with alpha_c = clearcoat_roughness^2 about clearcoat_normal, its
 //                cosine taken about that normal.
-// Single scattering loses energy on rough surfaces (no multiple-scattering compensation):
-// a white metal keeps 88 % at roughness 0.5 and 41 % at roughness 1, averaged over
-// directions (tests/pbr_test.cpp, SingleScatterEnergyLossOfWhiteMetal, prints the figures).
+//   metal also gets Kulla and Conty's multiple-scattering term (ggx_multiple_scattering),
+//                sampled with the diffuse lobe (cosine-weighted): single scattering alone
+//                keeps 88 % of the energy at roughness 0.5 and 41 % at roughness 1, averaged
+//                over directions (tests/pbr_test.cpp SingleScatterEnergyLoss prints the
+//                figures); with the term a white metal keeps 100 % (within 1 %).
+// Reads ggx_energy[] (scene/ggx_energy.h's table; pbr_buffers.glsl declares it in GLSL).
 // Directions point away from the surface. n is the outward shading normal (not flipped
 // towards wo): wo below it is inside the material, eta flips to 1 / ior, and the reflecting
 // lobes act about -n (double-sided); the coat exists only on the outside.
@@ -64,6 +67,38 @@ PbrFrame pbr_frame(PbrParams m, vec3 n_out, vec3 wo) {
 
 float pbr_alpha(float roughness) { return clamp(roughness, 0.0f, 1.0f) * clamp(roughness, 0.0f, 1.0f); }
 
+// The energy table (ggx_energy[], layout.h): E(mu, alpha) bilinear, E_avg(alpha) linear.
+float ggx_energy_albedo(float mu, float alpha) {
+  float n1 = float(OT_GGX_ENERGY_N - 1);
+  vec2 x = clamp(vec2(mu, alpha), 0.0f, 1.0f) * n1;
+  uvec2 i = min(uvec2(x), uvec2(OT_GGX_ENERGY_N - 2));
+  vec2 f = x - vec2(i);
+  uint row = i.y * uint(OT_GGX_ENERGY_N) + i.x;
+  float a = mix(ggx_energy[row], ggx_energy[row + 1u], f.x);
+  float b = mix(ggx_energy[row + uint(OT_GGX_ENERGY_N)], ggx_energy[row + uint(OT_GGX_ENERGY_N) + 1u], f.x);
+  return mix(a, b, f.y);
+}
+
+float ggx_energy_average(float alpha) {
+  float x = clamp(alpha, 0.0f, 1.0f) * float(OT_GGX_ENERGY_N - 1);
+  uint i = min(uint(x), uint(OT_GGX_ENERGY_N - 2));
+  uint base = uint(OT_GGX_ENERGY_N * OT_GGX_ENERGY_N);
+  return mix(ggx_energy[base + i], ggx_energy[base + i + 1u], x - float(i));
+}
+
+// Kulla and Conty 2017: f cos_i of the energy single scattering loses on a GGX metal of
+// Schlick F0 f0, (1 - E(mu_o)) (1 - E(mu_i)) / (pi (1 - E_avg)) F_ms cos_i, with F_ms =
+// F_avg^2 E_avg / (1 - F_avg (1 - E_avg)) and F_avg = f0 + (1 - f0) / 21 (Schlick's mean).
+// A white metal then reflects all it receives.
+vec3 ggx_multiple_scattering(vec3 f0, float cos_o, float cos_i, float alpha) {
+  float e_avg = ggx_energy_average(alpha);
+  if (1.0f - e_avg < 1e-5f) return vec3(0.0f);
+  vec3 f_avg = f0 + (vec3(1.0f) - f0) / 21.0f;
+  vec3 f_ms = f_avg * f_avg * e_avg / (vec3(1.0f) - f_avg * (1.0f - e_avg));
+  float e = (1.0f - ggx_energy_albedo(cos_o, alpha)) * (1.0f - ggx_energy_albedo(cos_i, alpha));
+  return f_ms * (e * OT_INV_PI * cos_i / (1.0f - e_avg));
+}
+
 // Selection probabilities of the lobes (specular reflection, diffuse, transmission, coat),
 // summing to 1, from wo alone. The floors keep every lobe that can contribute selectable.
 vec4 pbr_lobe_probabilities(PbrParams m, PbrFrame fr, vec3 wo) {
@@ -72,8 +107,11 @@ vec4 pbr_lobe_probabilities(PbrParams m, PbrFrame fr, vec3 wo) {
   float coat = fr.coat ? m.clearcoat * fresnel_schlick(0.04f, dot(fr.nc, wo)) : 0.0f;
   float rest = 1.0f - coat;
   float body = (1.0f - m.metallic) * max(1.0f - fd, 0.05f) * luminance(m.base_color);
-  vec4 w = vec4(rest * (m.metallic * fm + (1.0f - m.metallic) * fd), rest * body * (1.0f - m.transmission),
-                rest * body * m.transmission, coat);
+  float alpha = pbr_alpha(m.roughness);
+  float ms = alpha >= OT_GGX_DELTA_ALPHA ? m.metallic * (1.0f - ggx_energy_albedo(fr.cos_o, alpha)) : 0.0f;
+  vec4 w = vec4(rest * (m.metallic * fm + (1.0f - m.metallic) * fd),
+                rest * (body * (1.0f - m.transmission) + ms * luminance(m.base_color)), rest * body * m.transmission,
+                coat);
   float sum = w.x + w.y + w.z + w.w;
   return sum > 0.0f ? w / sum : vec4(1.0f, 0.0f, 0.0f, 0.0f);
 }
@@ -159,7 +197,10 @@ vec3 pbr_eval(PbrParams m, vec3 n_out, vec3 wo, vec3 wi) {
   vec3 h = normalize(wo + wi);
   if (ci > 0.0f) {
     float cos_oh = max(dot(wo, h), 0.0f);
-    if (alpha >= OT_GGX_DELTA_ALPHA) f += pbr_base_fresnel(m, fr.eta, cos_oh) * ggx_reflection(fr.n, wo, wi, h, alpha);
+    if (alpha >= OT_GGX_DELTA_ALPHA) {
+      f += pbr_base_fresnel(m, fr.eta, cos_oh) * ggx_reflection(fr.n, wo, wi, h, alpha);
+      f += m.metallic * ggx_multiple_scattering(m.base_color, fr.cos_o, ci, alpha);
+    }
     f += (1.0f - m.metallic) * (1.0f - m.transmission) * pbr_diffuse_weight(fr, ci) * OT_INV_PI * ci * m.base_color;
     f *= pbr_coat_attenuation(m, fr, cos_oh);
   } else if (ci < 0.0f && alpha >= OT_GGX_DELTA_ALPHA && m.transmission > 0.0f) {
@@ -233,7 +274,7 @@ BsdfSample pbr_sample(PbrParams m, vec3 n_out, vec3 wo, vec3 u) {
     }
     wi = reflect_about(wo, local_to_world(ggx_sample_vndf(wo_l, alpha, v), fr.n));
     if (dot(wi, fr.n) <= 0.0f) return pbr_failed_sample();  // below the surface: outside this lobe
-  } else if (u.x < p.x + p.y) {  // diffuse
+  } else if (u.x < p.x + p.y) {  // diffuse, and the metal's multiple scattering
     wi = local_to_world(sample_cosine_hemisphere(v), fr.n);
   } else if (u.x < p.x + p.y + p.z) {  // transmission
     vec3 h = alpha < OT_GGX_DELTA_ALPHA ? fr.n : local_to_world(ggx_sample_vndf(wo_l, alpha, v), fr.n);

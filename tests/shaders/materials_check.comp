@@ -11,6 +11,7 @@ layout(local_size_x = 1) in;
 #include "sampling.glsl"
 #include "bsdf.glsl"
 #include "microfacet.glsl"
+#include "pbr_buffers.glsl"
 #include "pbr.glsl"
 #include "environment_buffer.glsl"
 #include "environment.glsl"
