@@ -59,8 +59,10 @@ if(NOT OCTRACE_SANITIZE)
     raycast_test.cpp
     render_job_test.cpp
     scale_test.cpp
+    materials_gpu_test.cpp
   )
   target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main)
+  target_compile_definitions(octrace_gpu_tests PRIVATE OCTRACE_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
   gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
   # Every shader program variant, expanded as the driver sees it, through glslangValidator.

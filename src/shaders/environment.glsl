@@ -11,7 +11,8 @@
 // env_eval is radiance x intensity; env_pdf is per solid angle and positive wherever
 // env_eval is (the density on the unit square is a texel's luminance x sin(theta at its row)
 // over their mean, divided by 2 pi^2 sin(theta) for solid angle); env_sample returns the
-// same radiance and pdf as env_eval and env_pdf give for its direction.
+// radiance and pdf of the texel it sampled, which are env_eval's and env_pdf's for its
+// direction but where rounding puts the direction across a texel edge (about one in 10^4).
 
 struct EnvSample {
   vec3 dir;
@@ -105,8 +106,9 @@ EnvSample env_sample(vec2 u) {
   uint x = env_find_interval(row, env.width, u.x);
   float fx = env_interval_fraction(row, x, u.x);
   vec2 uv = vec2((float(x) + fx) / float(env.width), (float(y) + fy) / float(env.height));
-  // Radiance and pdf by lookup, as env_eval and env_pdf give them (a direction rounded into
-  // the next texel takes that texel's values).
-  vec3 dir = env_map_to_world(env_uv_to_direction(uv));
-  return EnvSample(dir, env_eval(dir), env_pdf(dir));
+  // The sampled texel's radiance and density: what env_eval and env_pdf give for the
+  // direction, except where rounding puts it on the neighbour's side of a texel edge.
+  vec3 m = env_uv_to_direction(uv);
+  uvec2 t = uvec2(x, y);
+  return EnvSample(env_map_to_world(m), env.intensity * env_texel(t), env_pdf_of(t, m));
 }

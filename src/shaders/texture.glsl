@@ -34,16 +34,15 @@ uint tex_level_offset(TextureDesc t, uint level) {
   return offset;
 }
 
-// A texel index i on an axis of n texels, wrapped.
+// A texel index i >= -n on an axis of n texels, wrapped (GLSL's % is undefined for
+// negative operands: i is moved up by a whole period first).
 int tex_wrap(int i, int n, uint mode) {
   if (mode == OT_WRAP_CLAMP) return clamp(i, 0, n - 1);
   if (mode == OT_WRAP_MIRROR) {
-    int k = i % (2 * n);
-    if (k < 0) k += 2 * n;
+    int k = (i + 2 * n) % (2 * n);
     return k < n ? k : 2 * n - 1 - k;
   }
-  int k = i % n;
-  return k < 0 ? k + n : k;
+  return (i + n) % n;
 }
 
 // One texel, linear (sRGB decoded).

@@ -1,10 +1,12 @@
 #version 430
 #extension GL_GOOGLE_include_directive : enable
 // The shared material, environment and texture files, which no product program includes
-// yet, compiled as one compute shader by glslangValidator (tests/validate_shaders.sh, with
-// -I src/shaders): each function is called once, so the check covers their bodies and calls.
+// yet, as one compute shader: glslangValidator checks it (tests/validate_shaders.sh, with
+// -I src/shaders), and tests/materials_gpu_test.cpp runs it on the driver and compares
+// every output with the C++ compilation of the same files. Invocation i reads three vec4
+// of check_in and writes six of check_out (see main).
 
-layout(local_size_x = 1) in;
+layout(local_size_x = 64) in;
 
 #include "prelude.glsl"
 #include "layout.h"
@@ -18,19 +20,28 @@ layout(local_size_x = 1) in;
 #include "texture_buffers.glsl"
 #include "texture.glsl"
 
-layout(std430, binding = 0) buffer CheckOut { vec4 check_out[]; };
+layout(std430, binding = 0) readonly buffer CheckIn { vec4 check_in[]; };
+layout(std430, binding = 1) writeonly buffer CheckOut { vec4 check_out[]; };
+
+// in: (wo, roughness), (u, metallic), (wi, transmission); the rest of the material fixed.
+PbrParams check_material(vec4 a, vec4 b, vec4 c) {
+  return PbrParams(vec3(0.8f, 0.6f, 0.4f), b.w, a.w, 1.5f, c.w, 0.5f, 0.3f, normalize(vec3(0.1f, 0.0f, 1.0f)));
+}
 
 void main() {
-  PbrParams m = PbrParams(vec3(0.8f), 0.5f, 0.3f, 1.5f, 0.5f, 1.0f, 0.2f, vec3(0.0f, 0.0f, 1.0f));
+  uint i = gl_GlobalInvocationID.x;
+  vec4 a = check_in[3u * i];
+  vec4 b = check_in[3u * i + 1u];
+  vec4 c = check_in[3u * i + 2u];
+  PbrParams m = check_material(a, b, c);
   vec3 n = vec3(0.0f, 0.0f, 1.0f);
-  vec3 wo = normalize(vec3(0.3f, 0.1f, 1.0f));
-  BsdfSample s = pbr_sample(m, n, wo, vec3(0.2f, 0.4f, 0.6f));
-  check_out[0] = vec4(s.weight, s.pdf);
-  check_out[1] = vec4(pbr_eval(m, n, wo, s.wi), pbr_pdf(m, n, wo, s.wi));
-  check_out[2] = vec4(ggx_sample_vndf(wo, 0.1f, vec2(0.5f)), ggx_pdf_vndf(wo, n, 0.1f));
-  EnvSample e = env_sample(vec2(0.3f, 0.7f));
-  check_out[3] = vec4(e.radiance, e.pdf);
-  check_out[4] = vec4(env_eval(wo), env_pdf(wo));
-  TextureRef ref = TextureRef(0u, 0.5f, vec2(0.1f), vec2(2.0f), 0u, 0u);
-  check_out[5] = tex_sample(ref, vec2(0.3f, 0.6f), 1.5f, vec4(1.0f));
+  BsdfSample s = pbr_sample(m, n, a.xyz, b.xyz);
+  check_out[6u * i] = vec4(s.weight, s.pdf);
+  check_out[6u * i + 1u] = vec4(s.wi, s.specular ? 1.0f : 0.0f);
+  check_out[6u * i + 2u] = vec4(pbr_eval(m, n, a.xyz, c.xyz), pbr_pdf(m, n, a.xyz, c.xyz));
+  EnvSample e = env_sample(b.xy);
+  check_out[6u * i + 3u] = vec4(e.dir, e.pdf);
+  check_out[6u * i + 4u] = vec4(env_eval(c.xyz).xy, env_pdf(c.xyz), e.radiance.z);
+  TextureRef ref = TextureRef(i % 2u, 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u);
+  check_out[6u * i + 5u] = tex_sample(ref, 3.0f * b.xy - vec2(1.0f), 3.0f * b.z, vec4(0.0f));
 }
