@@ -31,7 +31,7 @@ set(OCTRACE_SHADERS
   leaf.glsl shift_stack.glsl trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
   pathtrace.comp raycast.comp tonemap.glsl display_resolve.comp display.vert display.frag
   microfacet.glsl pbr.glsl environment.glsl environment_buffer.glsl
-  texture.glsl texture_buffers.glsl pbr_buffers.glsl)
+  texture.glsl texture_buffers.glsl pbr_buffers.glsl pbr_material.glsl)
 set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)
 list(TRANSFORM OCTRACE_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/ OUTPUT_VARIABLE shader_paths)
 list(JOIN OCTRACE_SHADERS "," shader_list)

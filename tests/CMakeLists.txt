@@ -36,6 +36,7 @@ add_executable(octrace_cpu_tests
   pbr_test.cpp
   environment_test.cpp
   texture_test.cpp
+  pbr_material_test.cpp
 )
 target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_gpu GTest::gtest_main PkgConfig::STB)
 gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

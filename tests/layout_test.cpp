@@ -107,12 +107,53 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(TextureRef, uv_scale),
     OT_MEMBER(TextureRef, texcoord),
     OT_MEMBER(TextureRef, pad),
+    OT_MEMBER(PbrMaterial, base_color),
+    OT_MEMBER(PbrMaterial, emission),
+    OT_MEMBER(PbrMaterial, metallic),
+    OT_MEMBER(PbrMaterial, roughness),
+    OT_MEMBER(PbrMaterial, ior),
+    OT_MEMBER(PbrMaterial, transmission),
+    OT_MEMBER(PbrMaterial, clearcoat),
+    OT_MEMBER(PbrMaterial, clearcoat_roughness),
+    OT_MEMBER(PbrMaterial, normal_scale),
+    OT_MEMBER(PbrMaterial, alpha_cutoff),
+    OT_MEMBER(PbrMaterial, flags),
+    OT_MEMBER(PbrMaterial, base_color_texture.texture),
+    OT_MEMBER(PbrMaterial, base_color_texture.rotation),
+    OT_MEMBER(PbrMaterial, base_color_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, base_color_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, base_color_texture.texcoord),
+    OT_MEMBER(PbrMaterial, base_color_texture.pad),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.texture),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.rotation),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.texcoord),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.pad),
+    OT_MEMBER(PbrMaterial, normal_texture.texture),
+    OT_MEMBER(PbrMaterial, normal_texture.rotation),
+    OT_MEMBER(PbrMaterial, normal_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, normal_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, normal_texture.texcoord),
+    OT_MEMBER(PbrMaterial, normal_texture.pad),
+    OT_MEMBER(PbrMaterial, emission_texture.texture),
+    OT_MEMBER(PbrMaterial, emission_texture.rotation),
+    OT_MEMBER(PbrMaterial, emission_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, emission_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, emission_texture.texcoord),
+    OT_MEMBER(PbrMaterial, emission_texture.pad),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.texture),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.rotation),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.texcoord),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.pad),
 };
 
 // One unsized array per struct type (named a_<struct>), all read so that every member is active.
-const char* kStructs[] = {"Triangle",          "TriangleNormals", "Sphere",    "Material",  "Light",
-                          "OctreeNode",        "BvhNode",         "RayQuery",  "HitRecord", "FrameParams",
-                          "EnvironmentParams", "TextureDesc",     "TextureRef"};
+const char* kStructs[] = {"Triangle",          "TriangleNormals", "Sphere",     "Material",   "Light",
+                          "OctreeNode",        "BvhNode",         "RayQuery",   "HitRecord",  "FrameParams",
+                          "EnvironmentParams", "TextureDesc",     "TextureRef", "PbrMaterial"};
 
 std::string probe_source() {
   std::string src = "#version 430\nlayout(local_size_x = 1) in;\n";
@@ -133,7 +174,8 @@ std::string probe_read(const std::string& object, const std::string& member) {
                                               "emission",     "bmin",        "bmax",      "origin",  "dir",
                                               "cam_position", "cam_forward", "cam_right", "cam_up",  "background",
                                               "accel_min",    "accel_max",   "uv_offset", "uv_scale"};
-  bool vector = vec3s.count(member) || member.find('[') != std::string::npos;  // arrays are of uvec4
+  const std::string leaf = member.substr(member.rfind('.') + 1);             // of a nested struct's member
+  bool vector = vec3s.count(leaf) || member.find('[') != std::string::npos;  // arrays are of uvec4
   return "floatBitsToUint(float(" + object + "." + member + (vector ? ".x" : "") + "))";
 }
 

@@ -1,8 +1,8 @@
 // The material, environment and texture shader files on the driver: tests/shaders/
 // materials_check.comp runs pbr_sample / pbr_eval / pbr_pdf, env_sample / env_eval /
-// env_pdf and tex_sample on 1024 random inputs, and every output must equal what the C++
-// compilation of the same files computes, to 1 % (the driver's sin, pow and sqrt round
-// differently), and the densities of near-mirror lobes to 10 %.
+// env_pdf, tex_sample and pbr_surface on 1024 random inputs, and every output must equal
+// what the C++ compilation of the same files computes, to 1 % (the driver's sin, pow and
+// sqrt round differently), and the densities of near-mirror lobes to 10 %.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -96,7 +96,7 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
 
   GLuint program = compile_compute(check_shader_source());
   ASSERT_NE(program, 0u);
-  gpu::Buffer in("check_in", inputs, info), out("check_out", std::size_t(n) * 6 * sizeof(vec4), nullptr, info);
+  gpu::Buffer in("check_in", inputs, info), out("check_out", std::size_t(n) * 7 * sizeof(vec4), nullptr, info);
   std::vector<std::uint8_t> env_bytes(env.bytes());
   std::memcpy(env_bytes.data(), &env.params, sizeof(env.params));
   std::memcpy(env_bytes.data() + sizeof(env.params), env.data.data(), env.data.size() * sizeof(float));
@@ -112,7 +112,7 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
   glUseProgram(program);
   glDispatchCompute(n / 64, 1, 1);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-  std::vector<vec4> gpu(std::size_t(n) * 6);
+  std::vector<vec4> gpu(std::size_t(n) * 7);
   out.download(gpu.data(), gpu.size() * sizeof(vec4));
   glDeleteProgram(program);
 
@@ -123,6 +123,9 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
   glsl::TextureKernel tk;
   tk.texels = pack.texels;
   tk.textures = pack.textures;
+  glsl::SurfaceKernel sk;
+  sk.texels = pack.texels;
+  sk.textures = pack.textures;
   int differing = 0, compared = 0;
   for (int i = 0; i < n; ++i) {
     vec4 ia = inputs[3 * i], ib = inputs[3 * i + 1], ic = inputs[3 * i + 2];
@@ -132,14 +135,20 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
     auto s = mf.pbr_sample(m, nz, vec3(ia), vec3(ib));
     auto e = ek.env_sample(vec2(ib));
     gpu::TextureRef ref{std::uint32_t(i % 2), 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u};
-    const vec4 cpu[6] = {vec4(s.weight, s.pdf),
+    gpu::TextureRef none{OT_NO_TEXTURE, 0.0f, vec2(0.0f), vec2(1.0f), 0u, 0u},
+        map{1u, 0.0f, vec2(0.0f), vec2(1.0f), 1u, 0u};
+    gpu::PbrMaterial pm{vec4(1.0f), vec3(0.0f), 1.0f,          0.7f, 1.5f, 0.0f, 0.0f, 0.0f,
+                        0.8f,       0.5f,       OT_ALPHA_MASK, ref,  map,  map,  none, none};
+    auto ps = sk.pbr_surface(pm, vec4(ib.x, ib.y, ic.x, ic.y), vec4(1.0f), nz, vec4(vec3(ia), ic.w - 0.5f), ib.z);
+    const vec4 cpu[7] = {vec4(s.weight, s.pdf),
                          vec4(s.wi, s.specular ? 1.0f : 0.0f),
                          vec4(mf.pbr_eval(m, nz, vec3(ia), vec3(ic)), mf.pbr_pdf(m, nz, vec3(ia), vec3(ic))),
                          vec4(e.dir, e.pdf),
                          vec4(vec2(ek.env_eval(vec3(ic))), ek.env_pdf(vec3(ic)), e.radiance.z),
-                         tk.tex_sample(ref, 3.0f * vec2(ib) - vec2(1.0f), 3.0f * ib.z, vec4(0.0f))};
-    for (int k = 0; k < 6; ++k) {
-      const vec4 g = gpu[6 * i + k];
+                         tk.tex_sample(ref, 3.0f * vec2(ib) - vec2(1.0f), 3.0f * ib.z, vec4(0.0f)),
+                         vec4(ps.normal, ps.params.roughness + ps.params.base_color.x + ps.alpha)};
+    for (int k = 0; k < 7; ++k) {
+      const vec4 g = gpu[7 * i + k];
       ++compared;
       // The densities of near-mirror lobes (pdf > 1000, alpha ~ 1e-3) follow the driver's
       // normalize() to its last bits: their w is compared to 10 %.

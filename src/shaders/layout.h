@@ -185,6 +185,14 @@ struct HitRecord {
 #define OT_BINDING_TEXTURES 15     // TextureDesc per texture
 #define OT_BINDING_GGX_ENERGY 16   // ggx_energy[] (pbr_buffers.glsl): scene/ggx_energy.h's table
 
+// A glTF metallic-roughness material as pbr_material.glsl reads it (flags: the alpha mode
+// in bits 0-1, OT_PBR_DOUBLE_SIDED); factors multiply their textures, as glTF says.
+#define OT_ALPHA_OPAQUE 0u
+#define OT_ALPHA_MASK 1u
+#define OT_ALPHA_BLEND 2u
+#define OT_PBR_ALPHA_MODE_MASK 3u
+#define OT_PBR_DOUBLE_SIDED 4u
+
 // The GGX energy table for multiple-scattering compensation: the directional albedo
 // E(mu, alpha) of a white single-scattering GGX surface on an OT_GGX_ENERGY_N^2 grid,
 // mu = cos(theta_o) and alpha from 0 to 1 in equal steps, at [a * N + m], then the
@@ -240,6 +248,25 @@ struct TextureRef {
   vec2 uv_scale;
   uint texcoord;
   uint pad;
+};
+
+struct PbrMaterial {
+  vec4 base_color;  // linear RGB and alpha factor
+  vec3 emission;    // emissive factor x emission strength (linear)
+  float metallic;
+  float roughness;
+  float ior;
+  float transmission;
+  float clearcoat;
+  float clearcoat_roughness;
+  float normal_scale;
+  float alpha_cutoff;  // OT_ALPHA_MASK
+  uint flags;
+  TextureRef base_color_texture;          // sRGB
+  TextureRef metallic_roughness_texture;  // linear: G roughness, B metallic
+  TextureRef normal_texture;              // tangent space, linear
+  TextureRef emission_texture;            // sRGB
+  TextureRef clearcoat_normal_texture;    // tangent space, linear
 };
 
 #ifdef __cplusplus

@@ -36,5 +36,13 @@ struct TextureKernel : Functions {
 #include "texture.glsl"
 };
 
+// A glTF material at a surface point: textures, normal maps, alpha (pbr_material.glsl).
+struct SurfaceKernel : MaterialFunctions {
+  std::span<const uint> texels;
+  std::span<const TextureDesc> textures;
+#include "texture.glsl"
+#include "pbr_material.glsl"
+};
+
 }  // namespace ot::glsl
 // clang-format on

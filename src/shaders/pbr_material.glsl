@@ -1,0 +1,69 @@
+// A glTF material at a surface point: PbrMaterial's factors (layout.h) times its textures
+// (texture.glsl; base colour and emission sRGB, metallic-roughness G roughness and B
+// metallic), times the vertex colour (COLOR_0), tangent-space normal maps with the
+// bitangent sign in the tangent's w (glTF: b = cross(n, t.xyz) t.w; the map's green is +b),
+// and the alpha mode. The result feeds pbr.glsl. Shared by GLSL and the C++ tests (needs
+// sampling.glsl, pbr.glsl and texture.glsl first).
+// Parameters of pbr_surface: uv holds TEXCOORD_0 in xy and TEXCOORD_1 in zw (a TextureRef
+// picks one); n is the interpolated shading normal (unit, outward); vec3(tangent) the
+// interpolated tangent (need not be unit or orthogonal; vec3(0) gets a generated one) and
+// tangent.w = +-1; lod the mip level of the texture lookups (ray cones or differentials).
+
+struct PbrSurface {
+  PbrParams params;  // with the mapped normals: params.clearcoat_normal, and `normal`
+  vec3 normal;       // the base layer's shading normal after its normal map
+  vec3 emission;     // radiance, linear
+  float alpha;       // coverage: 1 opaque; MASK gives 0 or 1; BLEND the factor x texture
+};
+
+// A tangent-space normal-map texel (in [0, 1], linear) around n.
+vec3 normal_from_map(vec3 n, vec4 tangent, vec3 texel, float scale) {
+  vec3 t = vec3(tangent) - n * dot(n, vec3(tangent));
+  float len = length(t);
+  t = len > 1e-8f ? t / len : frame_tangent(n);
+  vec3 b = cross(n, t) * (tangent.w < 0.0f ? -1.0f : 1.0f);
+  vec3 m = 2.0f * texel - vec3(1.0f);
+  m = vec3(m.x * scale, m.y * scale, m.z);
+  vec3 mapped = m.x * t + m.y * b + m.z * n;
+  float l = length(mapped);
+  return l > 1e-8f ? mapped / l : n;
+}
+
+vec2 pbr_texcoord(TextureRef ref, vec4 uv) { return ref.texcoord == 1u ? vec2(uv.z, uv.w) : vec2(uv.x, uv.y); }
+
+vec4 pbr_texture(TextureRef ref, vec4 uv, float lod, vec4 fallback) {
+  return tex_sample(ref, pbr_texcoord(ref, uv), lod, fallback);
+}
+
+float pbr_coverage(PbrMaterial m, float alpha) {
+  uint mode = m.flags & OT_PBR_ALPHA_MODE_MASK;
+  if (mode == OT_ALPHA_MASK) return alpha >= m.alpha_cutoff ? 1.0f : 0.0f;
+  if (mode == OT_ALPHA_BLEND) return clamp(alpha, 0.0f, 1.0f);
+  return 1.0f;
+}
+
+PbrSurface pbr_surface(PbrMaterial m, vec4 uv, vec4 vertex_color, vec3 n, vec4 tangent, float lod) {
+  vec4 base = m.base_color * vertex_color * pbr_texture(m.base_color_texture, uv, lod, vec4(1.0f));
+  vec4 mr = pbr_texture(m.metallic_roughness_texture, uv, lod, vec4(1.0f));
+  PbrSurface s;
+  s.normal = n;
+  if (m.normal_texture.texture != OT_NO_TEXTURE) {
+    s.normal = normal_from_map(n, tangent, vec3(pbr_texture(m.normal_texture, uv, lod, vec4(0.5f, 0.5f, 1.0f, 1.0f))),
+                               m.normal_scale);
+  }
+  vec3 coat_normal = n;
+  if (m.clearcoat_normal_texture.texture != OT_NO_TEXTURE) {
+    coat_normal = normal_from_map(n, tangent, vec3(pbr_texture(m.clearcoat_normal_texture, uv, lod, vec4(0.5f))), 1.0f);
+  }
+  s.params = PbrParams(vec3(base.x, base.y, base.z), clamp(m.metallic * mr.z, 0.0f, 1.0f),
+                       clamp(m.roughness * mr.y, 0.0f, 1.0f), m.ior, m.transmission, m.clearcoat,
+                       m.clearcoat_roughness, coat_normal);
+  vec4 e = pbr_texture(m.emission_texture, uv, lod, vec4(1.0f));
+  s.emission = m.emission * vec3(e.x, e.y, e.z);
+  s.alpha = pbr_coverage(m, base.w);
+  return s;
+}
+
+// Whether a ray passes through this hit: MASK holes always, BLEND with probability
+// 1 - alpha (u uniform in [0, 1)); the same test serves camera, path and shadow rays.
+bool pbr_passes_through(float alpha, float u) { return u >= alpha; }
