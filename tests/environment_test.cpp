@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "scene/environment.h"
 #include "shaders/material_kernels.h"
+#include "support/error_message.h"
 #include "support/sphere_chi_square.h"
 
 namespace ot {
@@ -174,37 +175,32 @@ TEST(Environment, SharedHdrisLoad) {
   EXPECT_GT(loaded, 0);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(Environment, BadInputIsAnErrorNamingTheFile) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "octrace_environment_test";
   std::filesystem::create_directories(dir);
   const std::filesystem::path missing = dir / "missing.hdr";
-  EXPECT_NE(error_of([&] { load_environment(missing); }).find(missing.string()), std::string::npos);
+  EXPECT_NE(test::error_message([&] { load_environment(missing); }).find(missing.string()), std::string::npos);
   for (const char* name : {"corrupt.hdr", "corrupt.exr"}) {
     std::filesystem::path file = dir / name;
     std::ofstream(file) << "#?RADIANCE\nthis is not an image\n";
-    EXPECT_NE(error_of([&] { load_environment(file); }).find(file.string()), std::string::npos) << name;
+    EXPECT_NE(test::error_message([&] { load_environment(file); }).find(file.string()), std::string::npos) << name;
   }
-  std::string big =
-      error_of([] { build_environment(constant_image(512, 256, vec3(1.0f)), 1.0f, 0.0f, "big.exr", 1 << 20); });
+  std::string big = test::error_message(
+      [] { build_environment(constant_image(512, 256, vec3(1.0f)), 1.0f, 0.0f, "big.exr", 1 << 20); });
   EXPECT_NE(big.find("big.exr"), std::string::npos);
   EXPECT_NE(big.find("limit"), std::string::npos);
   Image bad = constant_image(4, 2, vec3(1.0f));
   bad.at(1, 1).y = std::nanf("");
-  EXPECT_NE(error_of([&] { build_environment(bad, 1.0f, 0.0f, "nan.hdr"); }).find("nan.hdr"), std::string::npos);
-  EXPECT_NE(error_of([&] { build_environment(bad, 1.0f, 0.0f, "nan.hdr"); }).find("(1, 1)"), std::string::npos);
-  EXPECT_NE(error_of([] { build_environment(Image(), 1.0f, 0.0f, "empty.hdr"); }).find("empty"), std::string::npos);
-  EXPECT_NE(
-      error_of([] { build_environment(constant_image(2, 1, vec3(1.0f)), -1.0f, 0.0f, "i.hdr"); }).find("intensity"),
-      std::string::npos);
+  EXPECT_NE(test::error_message([&] { build_environment(bad, 1.0f, 0.0f, "nan.hdr"); }).find("nan.hdr"),
+            std::string::npos);
+  EXPECT_NE(test::error_message([&] { build_environment(bad, 1.0f, 0.0f, "nan.hdr"); }).find("(1, 1)"),
+            std::string::npos);
+  EXPECT_NE(test::error_message([] { build_environment(Image(), 1.0f, 0.0f, "empty.hdr"); }).find("empty"),
+            std::string::npos);
+  EXPECT_NE(test::error_message([] {
+              build_environment(constant_image(2, 1, vec3(1.0f)), -1.0f, 0.0f, "i.hdr");
+            }).find("intensity"),
+            std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

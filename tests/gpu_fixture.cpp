@@ -1,5 +1,7 @@
 #include "gpu_fixture.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 
@@ -8,6 +10,27 @@ namespace ot::test {
 gpu::HeadlessContext& gl() {
   static auto context = std::make_unique<gpu::HeadlessContext>(true);
   return *context;
+}
+
+GLuint link_compute(const std::string& src) {
+  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
+  const char* text = src.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  char log[4096] = {};
+  glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+  EXPECT_TRUE(ok) << log;
+  GLuint program = glCreateProgram();
+  glAttachShader(program, shader);
+  glLinkProgram(program);
+  glDeleteShader(shader);
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  EXPECT_TRUE(ok);
+  if (ok) return program;
+  glDeleteProgram(program);
+  return 0;
 }
 
 Image render(Scene& scene, AccelKind accel, int spp, RenderCounters* counters) {

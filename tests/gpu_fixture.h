@@ -1,11 +1,19 @@
 // One headless OpenGL context for the whole GPU test binary, and small render helpers.
 #pragma once
+#include <epoxy/gl.h>
+
+#include <string>
+
 #include "gpu/context.h"
 #include "render/renderer.h"
 
 namespace ot::test {
 
 gpu::HeadlessContext& gl();
+
+// Compiles and links a compute shader from source; 0 (and a test failure with the driver's
+// log) if the driver refuses it.
+GLuint link_compute(const std::string& src);
 
 // Renders `spp` passes of scene with the accelerator; returns the mean image.
 Image render(Scene& scene, AccelKind accel, int spp, RenderCounters* counters = nullptr);

@@ -179,28 +179,6 @@ std::string probe_read(const std::string& object, const std::string& member) {
   return "floatBitsToUint(float(" + object + "." + member + (vector ? ".x" : "") + "))";
 }
 
-// Compiles and links a probe compute shader; 0 (and a test failure) if the driver refuses it.
-GLuint link_probe(const std::string& src) {
-  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
-  const char* text = src.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  char log[4096] = {};
-  glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-  EXPECT_TRUE(ok) << log;
-  GLuint program = glCreateProgram();
-  glAttachShader(program, shader);
-  glLinkProgram(program);
-  glDeleteShader(shader);
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  EXPECT_TRUE(ok);
-  if (ok) return program;
-  glDeleteProgram(program);
-  return 0;
-}
-
 TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
   test::gl();
   // Touch every member of every struct so that the driver keeps them all.
@@ -211,7 +189,7 @@ TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
         "  h += " + probe_read("a_" + name.substr(0, dot) + "[gl_GlobalInvocationID.x]", name.substr(dot + 1)) + ";\n";
   }
   src += "  sink[0] = h;\n}\n";
-  GLuint program = link_probe(src);
+  GLuint program = test::link_compute(src);
   ASSERT_NE(program, 0u);
 
   GLint count = 0;
@@ -252,7 +230,7 @@ TEST(Layout, FrameParamsUniformBlockMatches) {
     src += "  sink[" + std::to_string(members.size()) + "] = " + probe_read("u", members.back()) + ";\n";
   }
   src += "}\n";
-  GLuint program = link_probe(src);
+  GLuint program = test::link_compute(src);
   ASSERT_NE(program, 0u);
   for (const std::string& m : members) {
     std::string name = "u." + m;
@@ -279,7 +257,7 @@ TEST(Layout, EnvironmentBufferDataFollowsItsHeader) {
                     std::string(gpu::shader_text("environment_buffer.glsl")) +
                     "layout(std430, binding = 0) buffer Out { uint sink[]; };\n"
                     "void main() { sink[0] = env.width + floatBitsToUint(env_data[gl_GlobalInvocationID.x]); }\n";
-  GLuint program = link_probe(src);
+  GLuint program = test::link_compute(src);
   ASSERT_NE(program, 0u);
   GLuint index = glGetProgramResourceIndex(program, GL_BUFFER_VARIABLE, "env_data[0]");
   ASSERT_NE(index, GL_INVALID_INDEX);

@@ -45,25 +45,6 @@ std::string check_shader_source() {
   return out;
 }
 
-GLuint compile_compute(const std::string& src) {
-  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
-  const char* text = src.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  char log[8192] = {};
-  glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-  EXPECT_TRUE(ok) << log;
-  GLuint program = glCreateProgram();
-  glAttachShader(program, shader);
-  glLinkProgram(program);
-  glDeleteShader(shader);
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  EXPECT_TRUE(ok);
-  return ok ? program : 0;
-}
-
 bool close(float gpu, float cpu) {
   if (std::isnan(gpu) || std::isnan(cpu)) return false;
   return std::abs(gpu - cpu) <= 1e-5f + 1e-2f * std::max(std::abs(gpu), std::abs(cpu));
@@ -94,7 +75,7 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
                                     TextureImage{"b", 4, 4, b, false, OT_WRAP_MIRROR, OT_WRAP_REPEAT}});
   std::span<const float> energy = ggx_energy_table();
 
-  GLuint program = compile_compute(check_shader_source());
+  GLuint program = test::link_compute(check_shader_source());
   ASSERT_NE(program, 0u);
   gpu::Buffer in("check_in", inputs, info), out("check_out", std::size_t(n) * 7 * sizeof(vec4), nullptr, info);
   std::vector<std::uint8_t> env_bytes(env.bytes());
@@ -137,8 +118,8 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
     gpu::TextureRef ref{std::uint32_t(i % 2), 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u};
     gpu::TextureRef none{OT_NO_TEXTURE, 0.0f, vec2(0.0f), vec2(1.0f), 0u, 0u},
         map{1u, 0.0f, vec2(0.0f), vec2(1.0f), 1u, 0u};
-    gpu::PbrMaterial pm{vec4(1.0f), vec3(0.0f), 1.0f,          0.7f, 1.5f, 0.0f, 0.0f, 0.0f,
-                        0.8f,       0.5f,       OT_ALPHA_MASK, ref,  map,  map,  none, none};
+    gpu::PbrMaterial pm{vec4(1.0f), ref, vec3(0.0f), 1.0f, none, 0.7f,          1.5f, 0.0f,
+                        0.0f,       map, 0.0f,       0.8f, 0.5f, OT_ALPHA_MASK, map,  none};
     auto ps = sk.pbr_surface(pm, vec4(ib.x, ib.y, ic.x, ic.y), vec4(1.0f), nz, vec4(vec3(ia), ic.w - 0.5f), ib.z);
     const vec4 cpu[7] = {vec4(s.weight, s.pdf),
                          vec4(s.wi, s.specular ? 1.0f : 0.0f),

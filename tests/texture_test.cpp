@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "image/texture.h"
 #include "shaders/material_kernels.h"
+#include "support/error_message.h"
 
 namespace ot {
 namespace {
@@ -167,34 +168,27 @@ TEST(Texture, PackReportsItsBytes) {
   EXPECT_EQ(pack.texels[21], 0x09090909u);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST(Texture, BadInputIsAnErrorNamingIt) {
   std::vector<u8> big(64 * 64 * 4, 1);
   TextureImage a = image_of(64, 64, big);
   a.name = "first.png";
   TextureImage b = a;
   b.name = "second.jpg";
-  std::string e = error_of([&] { pack_textures({a, b}, 30000); });
+  std::string e = test::error_message([&] { pack_textures({a, b}, 30000); });
   EXPECT_NE(e.find("second.jpg"), std::string::npos) << e;
   EXPECT_NE(e.find("limit"), std::string::npos) << e;
   TextureImage wide = image_of(kMaxTextureSize + 1, 1, std::vector<u8>((kMaxTextureSize + 1) * 4, 0));
-  EXPECT_NE(error_of([&] { pack_textures({wide}); }).find("larger than"), std::string::npos);
-  EXPECT_NE(error_of([&] { pack_textures({image_of(0, 0, {})}); }).find("empty"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { pack_textures({wide}); }).find("larger than"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { pack_textures({image_of(0, 0, {})}); }).find("empty"), std::string::npos);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "octrace_texture_test";
   std::filesystem::create_directories(dir);
-  EXPECT_NE(error_of([&] { read_texture(dir / "missing.png", true); }).find("missing.png"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { read_texture(dir / "missing.png", true); }).find("missing.png"),
+            std::string::npos);
   std::ofstream(dir / "corrupt.jpg") << "not a jpeg";
-  EXPECT_NE(error_of([&] { read_texture(dir / "corrupt.jpg", true); }).find("corrupt.jpg"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { read_texture(dir / "corrupt.jpg", true); }).find("corrupt.jpg"),
+            std::string::npos);
   const std::vector<std::uint8_t> junk = {1, 2, 3};
-  EXPECT_NE(error_of([&] { decode_texture(junk, "model.glb: image 2", false); }).find("model.glb: image 2"),
+  EXPECT_NE(test::error_message([&] { decode_texture(junk, "model.glb: image 2", false); }).find("model.glb: image 2"),
             std::string::npos);
   std::filesystem::remove_all(dir);
 }

@@ -252,21 +252,21 @@ struct TextureRef {
 
 struct PbrMaterial {
   vec4 base_color;  // linear RGB and alpha factor
-  vec3 emission;    // emissive factor x emission strength (linear)
+  TextureRef base_color_texture;  // sRGB
+  vec3 emission;                  // emissive factor x emission strength (linear)
   float metallic;
+  TextureRef emission_texture;  // sRGB
   float roughness;
   float ior;
   float transmission;
   float clearcoat;
+  TextureRef metallic_roughness_texture;  // linear: G roughness, B metallic
   float clearcoat_roughness;
   float normal_scale;
   float alpha_cutoff;  // OT_ALPHA_MASK
   uint flags;
-  TextureRef base_color_texture;          // sRGB
-  TextureRef metallic_roughness_texture;  // linear: G roughness, B metallic
-  TextureRef normal_texture;              // tangent space, linear
-  TextureRef emission_texture;            // sRGB
-  TextureRef clearcoat_normal_texture;    // tangent space, linear
+  TextureRef normal_texture;            // tangent space, linear
+  TextureRef clearcoat_normal_texture;  // tangent space, linear
 };
 
 #ifdef __cplusplus
