@@ -17,7 +17,7 @@
 //                on the half vector (reflection) or on the coat normal (transmission);
 //                specular_c with alpha_c = clearcoat_roughness^2 about clearcoat_normal, its
 //                cosine taken about that normal.
-//   metal also gets Kulla and Conty's multiple-scattering term (ggx_multiple_scattering),
+//   metal     += Kulla and Conty's multiple-scattering term (ggx_multiple_scattering),
 //                sampled with the diffuse lobe (cosine-weighted): single scattering alone
 //                keeps 88 % of the energy at roughness 0.5 and 41 % at roughness 1, averaged
 //                over directions (tests/pbr_test.cpp SingleScatterEnergyLoss prints the
@@ -26,9 +26,9 @@
 // Directions point away from the surface. n is the outward shading normal (not flipped
 // towards wo): wo below it is inside the material, eta flips to 1 / ior, and the reflecting
 // lobes act about -n (double-sided); the coat exists only on the outside.
-// A lobe whose alpha is below OT_GGX_DELTA_ALPHA is a delta: pbr_eval and pbr_pdf leave it
-// out, pbr_sample returns it flagged specular with pdf = its selection probability, so
-// roughness 0 is a clean mirror or smooth glass (no NaN, no black).
+// A lobe whose alpha is below OT_GGX_DELTA_ALPHA (1e-3: roughness below 0.032) is a delta:
+// pbr_eval and pbr_pdf leave it out, pbr_sample returns it flagged specular with pdf = its
+// selection probability, so roughness 0 is a clean mirror or smooth glass (no NaN, no black).
 // Lobes are chosen by estimates from wo alone (pbr_lobe_probabilities); every lobe that can
 // contribute has a positive probability, and the sample's weight is eval / pdf of the
 // one-sample mixture, so pbr_eval / pbr_pdf are what MIS with light sampling needs.
