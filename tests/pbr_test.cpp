@@ -17,7 +17,12 @@
 namespace ot::glsl {
 namespace {
 
-MaterialFunctions f;
+// Built on first use: its energy table costs a fifth of a second, which every test process
+// (CTest runs one per test) would pay at start-up if this were a global object.
+MaterialFunctions& f() {
+  static MaterialFunctions functions;
+  return functions;
+}
 using PbrParams = MaterialFunctions::PbrParams;
 using BsdfSample = Functions::BsdfSample;
 
@@ -79,12 +84,12 @@ TEST(Pbr, SamplesFollowThePdf) {
         vec3 wo = direction_at(deg, 40.0f);
         auto r = test::sphere_chi_square(
             [&](test::Uniforms& u) -> std::optional<vec3> {
-              BsdfSample s = f.pbr_sample(c.m, c.n, wo, u.next3());
+              BsdfSample s = f().pbr_sample(c.m, c.n, wo, u.next3());
               if (s.pdf <= 0.0f) return std::nullopt;
               EXPECT_FALSE(s.specular);
               return s.wi;
             },
-            [&](vec3 wi) { return f.pbr_pdf(c.m, c.n, wo, wi); }, 100000);
+            [&](vec3 wi) { return f().pbr_pdf(c.m, c.n, wo, wi); }, 100000);
         EXPECT_LT(r.chi2, r.critical) << c.name << " alpha " << alpha << " theta " << deg << " dof " << r.dof;
         EXPECT_LE(r.density_integral, 1.01) << c.name << " alpha " << alpha << " theta " << deg;
       }
@@ -99,10 +104,10 @@ TEST(Pbr, SampleWeightIsEvalOverPdf) {
       for (float deg : {0.0f, 30.0f, 70.0f, 88.0f}) {
         vec3 wo = direction_at(deg, 100.0f);
         for (int i = 0; i < 2000; ++i) {
-          BsdfSample s = f.pbr_sample(c.m, c.n, wo, u.next3());
+          BsdfSample s = f().pbr_sample(c.m, c.n, wo, u.next3());
           if (s.pdf <= 0.0f) continue;
-          float pdf = f.pbr_pdf(c.m, c.n, wo, s.wi);
-          vec3 eval = f.pbr_eval(c.m, c.n, wo, s.wi);
+          float pdf = f().pbr_pdf(c.m, c.n, wo, s.wi);
+          vec3 eval = f().pbr_eval(c.m, c.n, wo, s.wi);
           ASSERT_NEAR(s.pdf, pdf, 1e-4f * pdf) << c.name;
           for (int k = 0; k < 3; ++k) ASSERT_NEAR(s.weight[k], eval[k] / pdf, 1e-4f * (1.0f + s.weight[k])) << c.name;
         }
@@ -118,9 +123,9 @@ TEST(Pbr, ReflectionIsReciprocal) {
       // The coat's f cos is cosine-weighted about its own normal: compare f with one normal.
       c.m.clearcoat_normal = c.n;
       for (int i = 0; i < 3000; ++i) {
-        vec3 a = f.sample_cosine_hemisphere(u.next2()), b = f.sample_cosine_hemisphere(u.next2());
+        vec3 a = f().sample_cosine_hemisphere(u.next2()), b = f().sample_cosine_hemisphere(u.next2());
         if (c.n.z < 0.0f) a.z = -a.z, b.z = -b.z;  // both inside
-        vec3 ab = f.pbr_eval(c.m, c.n, a, b) / std::abs(b.z), ba = f.pbr_eval(c.m, c.n, b, a) / std::abs(a.z);
+        vec3 ab = f().pbr_eval(c.m, c.n, a, b) / std::abs(b.z), ba = f().pbr_eval(c.m, c.n, b, a) / std::abs(a.z);
         for (int k = 0; k < 3; ++k) ASSERT_NEAR(ab[k], ba[k], 1e-3f * (1.0f + ab[k])) << c.name;
       }
     }
@@ -145,7 +150,7 @@ TEST(Pbr, NothingIsNanOrNegativeOnAGrid) {
             for (float deg : angles) {
               vec3 wo = direction_at(deg, 10.0f);
               for (int i = 0; i < 40; ++i) {
-                BsdfSample s = f.pbr_sample(m, n, wo, u.next3());
+                BsdfSample s = f().pbr_sample(m, n, wo, u.next3());
                 ASSERT_TRUE(finite(s.weight) && finite(s.wi) && std::isfinite(s.pdf)) << r << " " << rc << " " << deg;
                 ASSERT_GE(glm::min(s.weight.x, glm::min(s.weight.y, s.weight.z)), 0.0f);
                 ASSERT_GE(s.pdf, 0.0f);
@@ -154,8 +159,8 @@ TEST(Pbr, NothingIsNanOrNegativeOnAGrid) {
                 for (float sign : {1.0f, -1.0f}) {
                   vec3 wi = direction_at(deg_i, 200.0f);
                   wi.z *= sign;
-                  vec3 e = f.pbr_eval(m, n, wo, wi);
-                  float pdf = f.pbr_pdf(m, n, wo, wi);
+                  vec3 e = f().pbr_eval(m, n, wo, wi);
+                  float pdf = f().pbr_pdf(m, n, wo, wi);
                   ASSERT_TRUE(finite(e) && std::isfinite(pdf)) << r << " " << rc << " " << deg << " " << deg_i;
                   ASSERT_GE(glm::min(e.x, glm::min(e.y, e.z)), 0.0f);
                 }
@@ -174,19 +179,19 @@ TEST(Pbr, RoughnessZeroIsACleanDelta) {
   // A white mirror: every sample is the mirror direction with weight 1.
   PbrParams mirror = material(vec3(1.0f), 1.0f, 0.0f);
   for (int i = 0; i < 100; ++i) {
-    BsdfSample s = f.pbr_sample(mirror, kUp, wo, u.next3());
+    BsdfSample s = f().pbr_sample(mirror, kUp, wo, u.next3());
     ASSERT_TRUE(s.specular);
     EXPECT_NEAR(glm::distance(s.wi, vec3(-wo.x, -wo.y, wo.z)), 0.0f, 1e-5f);
     EXPECT_NEAR(s.weight.x, 1.0f, 1e-5f);
   }
-  EXPECT_EQ(f.pbr_pdf(mirror, kUp, wo, vec3(-wo.x, -wo.y, wo.z)), 0.0f);  // out of MIS
+  EXPECT_EQ(f().pbr_pdf(mirror, kUp, wo, vec3(-wo.x, -wo.y, wo.z)), 0.0f);  // out of MIS
   // Smooth glass: refraction obeys Snell, and the mean weight is F + (1 - F) / eta^2.
   PbrParams smooth = glass(0.0f);
   double mean = 0.0;
   const int n = 20000;
-  float fr = f.fresnel_schlick_dielectric(wo.z, 1.5f);
+  float fr = f().fresnel_schlick_dielectric(wo.z, 1.5f);
   for (int i = 0; i < n; ++i) {
-    BsdfSample s = f.pbr_sample(smooth, kUp, wo, u.next3());
+    BsdfSample s = f().pbr_sample(smooth, kUp, wo, u.next3());
     ASSERT_TRUE(s.specular);
     ASSERT_GT(s.pdf, 0.0f);
     if (s.wi.z < 0.0f) {
@@ -211,7 +216,7 @@ TEST(Pbr, WhiteDielectricsDoNotCreateEnergy) {
         const int n = 50000;
         // Transmitted radiance is divided by eta^2 = 2.25: count it as energy, times 2.25.
         for (int i = 0; i < n; ++i) {
-          BsdfSample s = f.pbr_sample(m, kUp, wo, u.next3());
+          BsdfSample s = f().pbr_sample(m, kUp, wo, u.next3());
           mean += (s.wi.z < 0.0f ? 2.25 : 1.0) * double(s.weight.x) / n;
         }
         EXPECT_LE(mean, 1.01) << r << " " << transmission << " " << deg;
@@ -254,9 +259,9 @@ double sampled_single_scatter(float cos_o, float roughness, int n, test::Uniform
   vec3 wo(std::sqrt(1.0f - cos_o * cos_o), 0.0f, cos_o);
   double sum = 0.0;
   for (int i = 0; i < n; ++i) {
-    vec3 h = f.ggx_sample_vndf(wo, alpha, u.next2());
+    vec3 h = f().ggx_sample_vndf(wo, alpha, u.next2());
     vec3 wi = 2.0f * glm::dot(wo, h) * h - wo;
-    if (wi.z > 0.0f) sum += double(f.ggx_g2(cos_o, wi.z, alpha) / f.ggx_g1(cos_o, alpha));
+    if (wi.z > 0.0f) sum += double(f().ggx_g2(cos_o, wi.z, alpha) / f().ggx_g1(cos_o, alpha));
   }
   return sum / n;
 }
@@ -266,7 +271,7 @@ double sampled_albedo(vec3 base, float cos_o, float roughness, int n, test::Unif
   PbrParams m = material(base, 1.0f, roughness);
   vec3 wo(std::sqrt(1.0f - cos_o * cos_o), 0.0f, cos_o);
   double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += double(f.pbr_sample(m, kUp, wo, u.next3()).weight[channel]);
+  for (int i = 0; i < n; ++i) sum += double(f().pbr_sample(m, kUp, wo, u.next3()).weight[channel]);
   return sum / n;
 }
 
@@ -310,12 +315,12 @@ TEST(Pbr, EnergyTableMatchesQuadrature) {
     double alpha = double(a) / (n - 1);
     for (int m : {1, 8, 16, 31}) {
       double ref = reference_albedo(double(m) / (n - 1), alpha);
-      EXPECT_NEAR(f.ggx_energy[a * n + m], ref, 5e-3 * ref) << a << " " << m;
-      EXPECT_NEAR(f.ggx_energy_albedo(float(m) / (n - 1), float(alpha)), ref, 5e-3 * ref);
+      EXPECT_NEAR(f().ggx_energy[a * n + m], ref, 5e-3 * ref) << a << " " << m;
+      EXPECT_NEAR(f().ggx_energy_albedo(float(m) / (n - 1), float(alpha)), ref, 5e-3 * ref);
     }
     double avg = 0.0;
     for (int i = 0; i < 32; ++i) avg += 2.0 * reference_albedo((i + 0.5) / 32, alpha) * (i + 0.5) / 32 / 32;
-    EXPECT_NEAR(f.ggx_energy_average(float(alpha)), avg, 5e-3 * avg) << a;
+    EXPECT_NEAR(f().ggx_energy_average(float(alpha)), avg, 5e-3 * avg) << a;
   }
 }
 
