@@ -3,8 +3,8 @@
 # layer fails to compile:
 #   core                                    errors, files, clocks
 #   shaders  (core)                         the GLSL/C++ subset headers (header-only)
-#   image    (core)                         tone mapping; PNG, EXR, PFM
-#   scene    (core, shaders)                scene JSON, mesh import, GpuScene
+#   image    (core, shaders)                tone mapping; PNG, EXR, PFM; packed textures
+#   scene    (core, shaders, image)         scene JSON, mesh import, GpuScene, environment maps
 #   accel    (scene)                        octree, BVH, their CPU traversal
 #   gpu      (core)                         EGL context, buffers, programs, embedded shaders
 #   render   (accel, gpu, image)            renderer, render job, checkpoints, ray caster

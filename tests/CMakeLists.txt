@@ -33,6 +33,11 @@ add_executable(octrace_cpu_tests
   image_test.cpp
   checkpoint_test.cpp
   shader_source_test.cpp
+  microfacet_test.cpp
+  pbr_test.cpp
+  environment_test.cpp
+  texture_test.cpp
+  pbr_material_test.cpp
 )
 target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main PkgConfig::STB)
 gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
@@ -56,8 +61,10 @@ if(NOT OCTRACE_SANITIZE)
     raycast_test.cpp
     render_job_test.cpp
     scale_test.cpp
+    materials_gpu_test.cpp
   )
   target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main)
+  target_compile_definitions(octrace_gpu_tests PRIVATE OCTRACE_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
   gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
   # Every shader program variant, expanded as the driver sees it, through glslangValidator.

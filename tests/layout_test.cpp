@@ -85,11 +85,75 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(FrameParams, pad1),
     OT_MEMBER(FrameParams, pad2),
     {"FrameParams.accel_root_list[0]", {offsetof(gpu::FrameParams, accel_root_list), sizeof(gpu::FrameParams)}},
+    OT_MEMBER(EnvironmentParams, width),
+    OT_MEMBER(EnvironmentParams, height),
+    OT_MEMBER(EnvironmentParams, marginal_offset),
+    OT_MEMBER(EnvironmentParams, conditional_offset),
+    OT_MEMBER(EnvironmentParams, intensity),
+    OT_MEMBER(EnvironmentParams, cos_rotation),
+    OT_MEMBER(EnvironmentParams, sin_rotation),
+    OT_MEMBER(EnvironmentParams, inv_integral),
+    OT_MEMBER(TextureDesc, offset),
+    OT_MEMBER(TextureDesc, width),
+    OT_MEMBER(TextureDesc, height),
+    OT_MEMBER(TextureDesc, levels),
+    OT_MEMBER(TextureDesc, wrap_s),
+    OT_MEMBER(TextureDesc, wrap_t),
+    OT_MEMBER(TextureDesc, flags),
+    OT_MEMBER(TextureDesc, pad),
+    OT_MEMBER(TextureRef, texture),
+    OT_MEMBER(TextureRef, rotation),
+    OT_MEMBER(TextureRef, uv_offset),
+    OT_MEMBER(TextureRef, uv_scale),
+    OT_MEMBER(TextureRef, texcoord),
+    OT_MEMBER(TextureRef, pad),
+    OT_MEMBER(PbrMaterial, base_color),
+    OT_MEMBER(PbrMaterial, emission),
+    OT_MEMBER(PbrMaterial, metallic),
+    OT_MEMBER(PbrMaterial, roughness),
+    OT_MEMBER(PbrMaterial, ior),
+    OT_MEMBER(PbrMaterial, transmission),
+    OT_MEMBER(PbrMaterial, clearcoat),
+    OT_MEMBER(PbrMaterial, clearcoat_roughness),
+    OT_MEMBER(PbrMaterial, normal_scale),
+    OT_MEMBER(PbrMaterial, alpha_cutoff),
+    OT_MEMBER(PbrMaterial, flags),
+    OT_MEMBER(PbrMaterial, base_color_texture.texture),
+    OT_MEMBER(PbrMaterial, base_color_texture.rotation),
+    OT_MEMBER(PbrMaterial, base_color_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, base_color_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, base_color_texture.texcoord),
+    OT_MEMBER(PbrMaterial, base_color_texture.pad),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.texture),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.rotation),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.texcoord),
+    OT_MEMBER(PbrMaterial, metallic_roughness_texture.pad),
+    OT_MEMBER(PbrMaterial, normal_texture.texture),
+    OT_MEMBER(PbrMaterial, normal_texture.rotation),
+    OT_MEMBER(PbrMaterial, normal_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, normal_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, normal_texture.texcoord),
+    OT_MEMBER(PbrMaterial, normal_texture.pad),
+    OT_MEMBER(PbrMaterial, emission_texture.texture),
+    OT_MEMBER(PbrMaterial, emission_texture.rotation),
+    OT_MEMBER(PbrMaterial, emission_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, emission_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, emission_texture.texcoord),
+    OT_MEMBER(PbrMaterial, emission_texture.pad),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.texture),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.rotation),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.uv_offset),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.uv_scale),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.texcoord),
+    OT_MEMBER(PbrMaterial, clearcoat_normal_texture.pad),
 };
 
 // One unsized array per struct type (named a_<struct>), all read so that every member is active.
-const char* kStructs[] = {"Triangle",   "TriangleNormals", "Sphere",   "Material",  "Light",
-                          "OctreeNode", "BvhNode",         "RayQuery", "HitRecord", "FrameParams"};
+const char* kStructs[] = {"Triangle",          "TriangleNormals", "Sphere",     "Material",   "Light",
+                          "OctreeNode",        "BvhNode",         "RayQuery",   "HitRecord",  "FrameParams",
+                          "EnvironmentParams", "TextureDesc",     "TextureRef", "PbrMaterial"};
 
 std::string probe_source() {
   std::string src = "#version 430\nlayout(local_size_x = 1) in;\n";
@@ -103,36 +167,16 @@ std::string probe_source() {
   return src;
 }
 
-// A probe's read of one member (expression `object`.`member`) as a uint; vec3 members need a
-// component for float().
+// A probe's read of one member (expression `object`.`member`) as a uint; vec3 (and vec2)
+// members need a component for float().
 std::string probe_read(const std::string& object, const std::string& member) {
-  static const std::set<std::string> vec3s = {
-      "v0",  "e1",           "e2",          "center",    "albedo", "emission",   "bmin",      "bmax",     "origin",
-      "dir", "cam_position", "cam_forward", "cam_right", "cam_up", "background", "accel_min", "accel_max"};
-  bool vector = vec3s.count(member) || member.find('[') != std::string::npos;  // arrays are of uvec4
+  static const std::set<std::string> vec3s = {"v0",           "e1",          "e2",        "center",  "albedo",
+                                              "emission",     "bmin",        "bmax",      "origin",  "dir",
+                                              "cam_position", "cam_forward", "cam_right", "cam_up",  "background",
+                                              "accel_min",    "accel_max",   "uv_offset", "uv_scale"};
+  const std::string leaf = member.substr(member.rfind('.') + 1);             // of a nested struct's member
+  bool vector = vec3s.count(leaf) || member.find('[') != std::string::npos;  // arrays are of uvec4
   return "floatBitsToUint(float(" + object + "." + member + (vector ? ".x" : "") + "))";
-}
-
-// Compiles and links a probe compute shader; 0 (and a test failure) if the driver refuses it.
-GLuint link_probe(const std::string& src) {
-  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
-  const char* text = src.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  char log[4096] = {};
-  glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-  EXPECT_TRUE(ok) << log;
-  GLuint program = glCreateProgram();
-  glAttachShader(program, shader);
-  glLinkProgram(program);
-  glDeleteShader(shader);
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  EXPECT_TRUE(ok);
-  if (ok) return program;
-  glDeleteProgram(program);
-  return 0;
 }
 
 TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
@@ -145,7 +189,7 @@ TEST(Layout, EveryMemberAndStrideMatchesTheDriver) {
         "  h += " + probe_read("a_" + name.substr(0, dot) + "[gl_GlobalInvocationID.x]", name.substr(dot + 1)) + ";\n";
   }
   src += "  sink[0] = h;\n}\n";
-  GLuint program = link_probe(src);
+  GLuint program = test::link_compute(src);
   ASSERT_NE(program, 0u);
 
   GLint count = 0;
@@ -186,7 +230,7 @@ TEST(Layout, FrameParamsUniformBlockMatches) {
     src += "  sink[" + std::to_string(members.size()) + "] = " + probe_read("u", members.back()) + ";\n";
   }
   src += "}\n";
-  GLuint program = link_probe(src);
+  GLuint program = test::link_compute(src);
   ASSERT_NE(program, 0u);
   for (const std::string& m : members) {
     std::string name = "u." + m;
@@ -202,6 +246,25 @@ TEST(Layout, FrameParamsUniformBlockMatches) {
   glGetProgramResourceiv(program, GL_UNIFORM_BLOCK, glGetProgramResourceIndex(program, GL_UNIFORM_BLOCK, "ParamBlock"),
                          1, &size_prop, 1, nullptr, &size);
   EXPECT_EQ(static_cast<std::size_t>(size), sizeof(gpu::FrameParams));
+  glDeleteProgram(program);
+}
+
+// environment_buffer.glsl's block: env_data[] begins right after the EnvironmentParams
+// header, as environment.cpp packs it.
+TEST(Layout, EnvironmentBufferDataFollowsItsHeader) {
+  test::gl();
+  std::string src = "#version 430\nlayout(local_size_x = 1) in;\n" + std::string(gpu::shader_text("layout.h")) +
+                    std::string(gpu::shader_text("environment_buffer.glsl")) +
+                    "layout(std430, binding = 0) buffer Out { uint sink[]; };\n"
+                    "void main() { sink[0] = env.width + floatBitsToUint(env_data[gl_GlobalInvocationID.x]); }\n";
+  GLuint program = test::link_compute(src);
+  ASSERT_NE(program, 0u);
+  GLuint index = glGetProgramResourceIndex(program, GL_BUFFER_VARIABLE, "env_data[0]");
+  ASSERT_NE(index, GL_INVALID_INDEX);
+  const GLenum prop = GL_OFFSET;
+  GLint offset = -1;
+  glGetProgramResourceiv(program, GL_BUFFER_VARIABLE, index, 1, &prop, 1, nullptr, &offset);
+  EXPECT_EQ(static_cast<std::size_t>(offset), sizeof(gpu::EnvironmentParams));
   glDeleteProgram(program);
 }
 
