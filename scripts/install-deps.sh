@@ -16,6 +16,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   libembree-dev
   libopenmesh-apps pfstools curl patchelf
+  blender
 )
 case "${1:-}" in
   "") ;;

@@ -159,4 +159,14 @@ if(NOT OCTRACE_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_test.sh)
   set_tests_properties(bench.quick PROPERTIES LABELS gpu TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # octrace beside Blender Cycles (scripts/install-deps.sh installs blender).
+  find_program(BLENDER blender)
+  if(BLENDER)
+    add_test(NAME bench.cycles_quick
+             COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
+                     bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_cycles_test.sh)
+    set_tests_properties(bench.cycles_quick PROPERTIES LABELS gpu TIMEOUT 600)
+  else()
+    message(WARNING "blender not found: the test of octrace bench --cycles is disabled")
+  endif()
 endif()
