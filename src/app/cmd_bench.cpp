@@ -129,20 +129,8 @@ std::string command_line() {
   return s;
 }
 
-void reject_with_sweep(const CLI::App& c, std::initializer_list<const char*> names) {
-  for (const char* n : names) {
-    if (c.count(n) > 0) throw Error(fmt::format("{} does not apply to --sweep-octree", n));
-  }
-}
-
-int run_sweep_command(const CLI::App& c, const BenchFlags& f) {
-  reject_with_sweep(c, {"--accels", "--no-scaling", "--no-raycast", "--no-embree", "--no-cpu-raycast",
-                        "--scaling-budget", "--max-depth"});
-  bench::SweepOptions o;
-  if (f.quick) bench::apply_quick(o);
-  if (!f.scenes.empty()) o.scenes = f.scenes;
-  if (!f.leaf_sizes.empty()) o.leaf_sizes = f.leaf_sizes;
-  if (!f.depths.empty()) o.max_depths = f.depths;
+// The flags the bench and the sweep both take, over the defaults (and --quick's).
+void apply_run_flags(const BenchFlags& f, bench::RunOptions& o) {
   if (!f.size.empty()) parse_size(f.size, o.width, o.height);
   if (f.spp > 0) o.spp = f.spp;
   if (f.budget >= 0.0) o.budget_seconds = f.budget;
@@ -154,6 +142,54 @@ int run_sweep_command(const CLI::App& c, const BenchFlags& f) {
   o.plots = !f.no_plots;
   o.command = command_line();
   o.version = OCTRACE_VERSION;
+}
+
+std::vector<AccelKind> parse_accels(const std::vector<std::string>& names) {
+  std::vector<AccelKind> accels;
+  std::set<std::string> seen;
+  for (const std::string& a : names) {
+    if (!seen.insert(a).second) throw Error("--accels", fmt::format("\"{}\" given twice", a));
+    try {
+      accels.push_back(parse_accel(a));
+    } catch (const Error&) {
+      throw Error("--accels", fmt::format("unknown accelerator \"{}\" (expected {})", a, kAccelNames.list()));
+    }
+  }
+  return accels;
+}
+
+bench::BenchOptions bench_options(const BenchFlags& f) {
+  bench::BenchOptions o;
+  if (f.quick) bench::apply_quick(o);
+  apply_run_flags(f, o);
+  o.scenes = f.scenes;
+  if (!f.accels.empty()) o.accels = parse_accels(f.accels);
+  if (f.scaling_budget >= 0.0) o.scaling_budget_seconds = f.scaling_budget;
+  if (f.scaling_budget == 0.0) throw Error("--scaling-budget", "the scaling series needs a budget above 0 s");
+  o.max_depth = f.max_depth;
+  o.scaling = !f.no_scaling;
+  o.raycast = !f.no_raycast;
+  o.embree = !f.no_embree;
+  o.cpu_raycast = !f.no_cpu_raycast;
+  o.params = f.accel_flags.params();
+  return o;
+}
+
+void reject_with_sweep(const CLI::App& c, std::initializer_list<const char*> names) {
+  for (const char* n : names) {
+    if (c.count(n) > 0) throw Error(fmt::format("{} does not apply to --sweep-octree", n));
+  }
+}
+
+int run_sweep_command(const CLI::App& c, const BenchFlags& f) {
+  reject_with_sweep(c, {"--accels", "--no-scaling", "--no-raycast", "--no-embree", "--no-cpu-raycast",
+                        "--scaling-budget", "--max-depth"});
+  bench::SweepOptions o;
+  if (f.quick) bench::apply_quick(o);
+  apply_run_flags(f, o);
+  if (!f.scenes.empty()) o.scenes = f.scenes;
+  if (!f.leaf_sizes.empty()) o.leaf_sizes = f.leaf_sizes;
+  if (!f.depths.empty()) o.max_depths = f.depths;
   if (o.budget_seconds <= 0.0) throw Error("--budget", "the sweep needs a time budget per point above 0 s");
   const std::string python = o.plots ? bench::find_plot_python() : "";
   const std::atomic<bool>& stop = install_stop_handlers();
@@ -221,40 +257,7 @@ std::function<int()> add_bench_command(CLI::App& c) {
     for (const char* n : {"--leaf-sizes", "--depths"}) {
       if (c.count(n) > 0) throw Error(fmt::format("{} needs --sweep-octree", n));
     }
-    bench::BenchOptions o;
-    if (f->quick) bench::apply_quick(o);
-    if (f->spp > 0) o.spp = f->spp;
-    if (!f->size.empty()) parse_size(f->size, o.width, o.height);
-    o.scenes = f->scenes;
-    if (!f->accels.empty()) {
-      o.accels.clear();
-      std::set<std::string> seen;
-      for (const std::string& a : f->accels) {
-        if (!seen.insert(a).second) throw Error("--accels", fmt::format("\"{}\" given twice", a));
-        try {
-          o.accels.push_back(parse_accel(a));
-        } catch (const Error&) {
-          throw Error("--accels", fmt::format("unknown accelerator \"{}\" (expected none, octree or bvh)", a));
-        }
-      }
-    }
-    o.out = f->out;
-    o.scene_dir = f->scene_dir;
-    if (f->budget >= 0.0) o.budget_seconds = f->budget;
-    if (f->scaling_budget >= 0.0) o.scaling_budget_seconds = f->scaling_budget;
-    if (f->scaling_budget == 0.0) throw Error("--scaling-budget", "the scaling series needs a budget above 0 s");
-    o.max_depth = f->max_depth;
-    if (f->diffuse_rays > 0) o.diffuse_rays = f->diffuse_rays;
-    if (f->repeat > 0) o.repeats = f->repeat;
-    if (f->rounds > 0) o.rounds = f->rounds;
-    o.scaling = !f->no_scaling;
-    o.raycast = !f->no_raycast;
-    o.embree = !f->no_embree;
-    o.cpu_raycast = !f->no_cpu_raycast;
-    o.plots = !f->no_plots;
-    o.params = f->accel_flags.params();
-    o.command = command_line();
-    o.version = OCTRACE_VERSION;
+    const bench::BenchOptions o = bench_options(*f);
     const std::string python = o.plots ? bench::find_plot_python() : "";
     const std::atomic<bool>& stop = install_stop_handlers();
     BenchBar bar(!f->quiet);

@@ -416,23 +416,14 @@ std::vector<AccelKind> accelerated_first(std::vector<AccelKind> accels) {
   return accels;
 }
 
-BenchSettings settings_of(const BenchOptions& o) {
-  BenchSettings st;
-  st.quick = o.quick;
-  st.width = o.width;
-  st.height = o.height;
-  st.spp = o.spp;
+BenchSettings bench_settings(const BenchOptions& o) {
+  BenchSettings st = settings_of(o);
   st.max_depth = o.max_depth;
-  st.budget_seconds = o.budget_seconds;
   st.scaling_budget_seconds = o.scaling_budget_seconds;
-  st.diffuse_rays = o.diffuse_rays;
-  st.repeats = o.repeats;
-  st.rounds = o.rounds;
   st.brute_tests = o.brute_tests;
   st.octree_params = fmt::format("leaf {}, depth {}, root list {}", o.params.octree.leaf_size,
                                  o.params.octree.max_depth, o.params.octree.root_list);
   st.bvh_params = fmt::format("leaf {}, bins {}", o.params.bvh.leaf_size, o.params.bvh.bins);
-  st.command = o.command;
   return st;
 }
 
@@ -469,7 +460,7 @@ struct BenchSession {
         steps(step_count(o, scenes.size(), scaling), progress) {
     results.machine = query_machine(context);
     results.octrace_version = o.version;
-    results.settings = settings_of(o);
+    results.settings = bench_settings(o);
 #if OCTRACE_HAVE_EMBREE
     results.embree = o.embree ? "Embree " + EmbreeReference::version() : "disabled (--no-embree)";
     results.embree_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -668,6 +659,21 @@ void apply_quick(BenchOptions& o) {
   o.diffuse_rays = 1 << 14;
   o.repeats = 1;
   o.brute_tests = 2e7;
+}
+
+BenchSettings settings_of(const RunOptions& o) {
+  BenchSettings st;
+  st.quick = o.quick;
+  st.width = o.width;
+  st.height = o.height;
+  st.spp = o.spp;
+  st.max_depth = -1;
+  st.budget_seconds = o.budget_seconds;
+  st.diffuse_rays = o.diffuse_rays;
+  st.repeats = o.repeats;
+  st.rounds = o.rounds;
+  st.command = o.command;
+  return st;
 }
 
 std::string nothing_measured(const BenchResults& r) {

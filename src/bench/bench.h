@@ -14,26 +14,34 @@
 
 namespace ot::bench {
 
-struct BenchOptions {
+// What the bench and the octree sweep both take (the sweep's defaults: SweepOptions).
+struct RunOptions {
   bool quick = false;
-  int spp = 1000;
   int width = 600, height = 600;
+  int spp = 1000;
+  double budget_seconds = 120.0;  // per run of the table (per point of the sweep); 0: every pass
+  std::size_t diffuse_rays = 1 << 20;
+  int repeats = 3;
+  int rounds = 1;  // the table (the grid) is measured this many times; each run keeps its fastest
+  std::filesystem::path out = "bench-results";
+  std::filesystem::path scene_dir;  // empty: found (see scenes.h)
+  bool plots = true;
+  std::string command;  // the command line, for the report
+  std::string version;  // octrace's
+};
+
+// The settings a report prints, from what both take.
+BenchSettings settings_of(const RunOptions& o);
+
+struct BenchOptions : RunOptions {
   int max_depth = -1;               // -1: the scene's
   std::vector<std::string> scenes;  // names or scene files; empty: the thesis's four
   std::vector<AccelKind> accels{AccelKind::None, AccelKind::Octree, AccelKind::Bvh};
-  std::filesystem::path out = "bench-results";
-  std::filesystem::path scene_dir;  // empty: found (see scenes.h)
-  double budget_seconds = 120.0;    // per run of the table; 0: render every pass
   double scaling_budget_seconds = 30.0;
-  bool scaling = true, raycast = true, embree = true, plots = true;
-  bool cpu_raycast = true;  // ray casting also on one CPU thread, by the traversal's C++ mirror
-  std::size_t diffuse_rays = 1 << 20;
-  int repeats = 3;
-  int rounds = 1;            // the table is measured this many times; each run keeps its fastest
+  bool scaling = true, raycast = true, embree = true;
+  bool cpu_raycast = true;   // ray casting also on one CPU thread, by the traversal's C++ mirror
   double brute_tests = 5e8;  // brute-force ray casting: about this many ray-primitive tests
   AccelParams params;
-  std::string command;  // the command line, for the report
-  std::string version;  // octrace's
 };
 
 // The settings --quick stands for (small image, few samples, short budgets).
@@ -56,21 +64,16 @@ BenchResults run_bench(const BenchOptions& options, const std::atomic<bool>& sto
 std::string nothing_measured(const BenchResults& results);
 
 // The octree parameter sweep (`octrace bench --sweep-octree`).
-struct SweepOptions {
-  bool quick = false;
+struct SweepOptions : RunOptions {
+  SweepOptions() {
+    budget_seconds = 10.0;  // path tracing per point
+    diffuse_rays = 1 << 18;
+    repeats = 1;
+    rounds = 2;  // each point keeps its best
+  }
   std::vector<std::string> scenes{"bunny", "deer", "dragon"};
   std::vector<int> leaf_sizes{4, 8, 16, 32, 64};
   std::vector<int> max_depths{8, 10, 12, 14, 16};
-  int width = 600, height = 600;
-  int spp = 1000;
-  double budget_seconds = 10.0;  // path tracing per point
-  std::size_t diffuse_rays = 1 << 18;
-  int repeats = 1;
-  int rounds = 2;  // the grid is measured this many times; each point keeps its best
-  std::filesystem::path out = "bench-results";
-  std::filesystem::path scene_dir;
-  bool plots = true;
-  std::string command, version;
 };
 void apply_quick(SweepOptions& o);
 SweepResults run_sweep(const SweepOptions& options, const std::atomic<bool>& stop, const BenchProgressFn& progress);

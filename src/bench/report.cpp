@@ -330,7 +330,7 @@ double thesis_octree_rays_per_second(const std::string& scene) {
 }
 
 // Each scene's path-tracing rays per second as a share of the first scene's, with the same
-// accelerator: how the rate holds up as the triangles grow (issue 3 asks the dragon to keep
+// accelerator: how the rate holds up as the triangles grow (the target: the dragon keeps
 // half the bunny's with the octree; the thesis kept 76 %). Empty with fewer than two scenes.
 std::string scene_shares(const std::vector<RunRecord>& runs) {
   const std::vector<std::string> accels = {"octree", "bvh", "none"};

@@ -33,21 +33,6 @@ void check_grid(const SweepOptions& o) {
   }
 }
 
-BenchSettings settings_of(const SweepOptions& o) {
-  BenchSettings st;
-  st.quick = o.quick;
-  st.width = o.width;
-  st.height = o.height;
-  st.spp = o.spp;
-  st.max_depth = -1;
-  st.budget_seconds = o.budget_seconds;
-  st.diffuse_rays = o.diffuse_rays;
-  st.repeats = o.repeats;
-  st.rounds = o.rounds;
-  st.command = o.command;
-  return st;
-}
-
 // A scene of the sweep, loaded once for every point, with its two ray sets.
 struct SweepScene {
   const BenchScene* scene;
