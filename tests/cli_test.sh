@@ -112,8 +112,10 @@ expect_error "raycast --count with camera rays" "--count: applies to diffuse ray
 expect_error "raycast --width with diffuse rays" "--width: applies to primary rays" "$O" raycast "$S" --rays diffuse --width 5
 expect_error "more camera rays than a ray set holds" "32768x32768 primary rays are more than" \
   "$O" raycast "$S" --width 32768 --height 32768
-"$O" bench --quick --scenes "$T/empty.json" --accels octree --no-scaling --no-raycast --no-plots -q --out "$T/bench-empty" \
-  && grep -q "empty.json: has no triangles or spheres to measure" "$T/bench-empty/table.md" || fail "bench of an empty scene"
+# A bench of nothing it can measure records why in its reports and exits 1 saying so.
+expect_error "bench of an empty scene" "the first failure: $T/empty.json: has no triangles or spheres to measure" \
+  "$O" bench --quick --scenes "$T/empty.json" --accels octree --no-scaling --no-raycast --no-plots -q --out "$T/bench-empty"
+grep -q "empty.json: has no triangles or spheres to measure" "$T/bench-empty/table.md" || fail "bench of an empty scene: table.md"
 printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 10]}, "materials": {"m": {}},\n "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}]}\n' > "$T/away.json"
 "$O" render "$T/away.json" --out "$T/a.png" --max-depth 0 "${small[@]}" 2> "$T/err" || fail "camera looking away must render"
 grep -q "no ray hit anything" "$T/err" || fail "camera looking away: no warning ($(cat "$T/err"))"
