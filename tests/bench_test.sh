@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # octrace bench --quick end to end: it finishes, and writes every report with the
-# structure issue 6 asks for (files, CSV columns, JSON keys, a none/octree/BVH row per
+# structure they promise (files, CSV columns, JSON keys, a none/octree/BVH row per
 # scene, the scaling series, ray casting, plots). Speed is not checked: only that each
 # figure is there, or that a missing one says why. Also the octree sweep (one scene) and
 # bad flags.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bad input never crashes octrace (issue 7): every file of tests/data/bad, and flags, outputs,
+# Bad input never crashes octrace: every file of tests/data/bad, and flags, outputs,
 # shaders and checkpoints made bad here, must give either one line "octrace: error: ..." with
 # exit status 1, or a render (exit 0) whose stderr holds only "octrace: warning: ..." lines;
 # where the case says so, a warning with a count. Never a crash, a hang, a sanitizer report,

@@ -1,4 +1,4 @@
-// Scenes of the size issue 4 asks for: the full 871k-triangle dragon loads, builds both
+// Scenes of a million triangles: the full 871k-triangle dragon loads, builds both
 // accelerators within their limits, fits the GPU's buffers, and renders the same picture
 // with the octree and the BVH.
 #include <fmt/format.h>
