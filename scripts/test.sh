@@ -18,7 +18,7 @@ jobs=$(nproc)
 export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR=/
 
 echo "== clang-format"
-files=$(git ls-files 'src/*.cpp' 'src/*.h' 'tests/*.cpp' 'tests/*.h' 'bench/*.cpp' 'bench/*.h' 'fuzz/*.cpp' 'fuzz/*.h' 2>/dev/null || true)
+files=$(git ls-files 'src/*.cpp' 'src/*.h' 'tests/*.cpp' 'tests/*.h' 'microbench/*.cpp' 'microbench/*.h' 'fuzz/*.cpp' 'fuzz/*.h' 2>/dev/null || true)
 [ -z "$files" ] || clang-format --dry-run --Werror $files
 
 echo "== release build and tests"

@@ -103,6 +103,11 @@ TEST(RenderJob, ShardsOfOneSequenceMergeIntoTheSingleRender) {
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
     for (int c = 0; c < 3; ++c) ASSERT_NEAR(b.pixels[i][c], a.pixels[i][c], 1e-5f * std::max(1e-3f, a.pixels[i][c]));
   }
+  // Joined into one range from sample 0, the merge resumes like the single render.
+  write_checkpoint(temp("joined.ckpt"), m);
+  RenderJob more = small_job("more.pfm", 10);
+  more.resume = temp("joined.ckpt");
+  EXPECT_EQ(run_render_job(more, never, nullptr).spp, 10);
   // The shards are different samples: the image of 3..7 is not that of 0..4.
   RenderJob first5 = small_job("first5.pfm", 5);
   run_render_job(first5, never, nullptr);

@@ -9,8 +9,8 @@
 
 #include "bench/run_process.h"
 #include "bench/scenes.h"
-#include "core/file.h"
 #include "core/error.h"
+#include "core/file.h"
 #include "render/render_job.h"
 
 namespace ot::bench {

@@ -252,7 +252,7 @@ struct TextureRef {
 };
 
 struct PbrMaterial {
-  vec4 base_color;  // linear RGB and alpha factor
+  vec4 base_color;                // linear RGB and alpha factor
   TextureRef base_color_texture;  // sRGB
   vec3 emission;                  // emissive factor x emission strength (linear)
   float metallic;
