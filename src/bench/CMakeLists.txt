@@ -1,23 +1,19 @@
 # octrace_bench: `octrace bench` -- Table 6.2 of the thesis, ray casting beside Embree, the
 # scaling series, the octree sweep. Embree (libembree-dev) is an optional outside reference.
-# plot_bench.py, the plotting script the bench runs, is embedded at build time.
-set(plot_cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp)
-add_custom_command(
-  OUTPUT ${plot_cpp}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/plot_bench.py -DOUTPUT=${plot_cpp}
-          -DHEADER=bench/plot.h -DNAMESPACE=ot::bench -DFUNCTION=plot_script
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plot_bench.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  COMMENT "Embedding plot_bench.py")
-# cycles_scene.py, the Blender script of `octrace bench --cycles`, too.
-set(cycles_script_cpp ${CMAKE_CURRENT_BINARY_DIR}/cycles_scene_script.cpp)
-add_custom_command(
-  OUTPUT ${cycles_script_cpp}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/cycles_scene.py -DOUTPUT=${cycles_script_cpp}
-          -DHEADER=bench/cycles_compare.h -DNAMESPACE=ot::bench -DFUNCTION=cycles_scene_script
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cycles_scene.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  COMMENT "Embedding cycles_scene.py")
+# The scripts the bench runs are embedded at build time (cmake/embed_text.cmake):
+# plot_bench.py draws the plots, cycles_scene.py builds a scene in Blender for --cycles.
+function(octrace_embed_script var script header function)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${function}.cpp)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/${script} -DOUTPUT=${out} -DHEADER=${header}
+            -DNAMESPACE=ot::bench -DFUNCTION=${function} -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+    COMMENT "Embedding ${script}")
+  set(${var} ${out} PARENT_SCOPE)
+endfunction()
+octrace_embed_script(plot_cpp plot_bench.py bench/plot.h plot_script)
+octrace_embed_script(cycles_script_cpp cycles_scene.py bench/cycles_compare.h cycles_scene_script)
 octrace_layer(bench
   SOURCES machine.cpp extrapolate.cpp scenes.cpp runner.cpp report.cpp plot.cpp bench.cpp sweep.cpp run_process.cpp
           image_metrics.cpp cycles_compare.cpp ${plot_cpp} ${cycles_script_cpp}
