@@ -6,21 +6,36 @@
 #include <vector>
 
 #include "core/math.h"
+#include "image/texture.h"
+#include "scene/pbr_desc.h"
 
 namespace ot {
 
+// A file's material: diffuse and emission for the formats without PBR (OBJ, PLY, ...);
+// `pbr` set and `desc` filled for glTF 2.0's metallic-roughness materials (and any other
+// format assimp gives PBR factors or textures for), whose slots index Mesh::images.
 struct MeshMaterial {
   std::string name;
   vec3 diffuse{0.8f};
   vec3 emission{0.0f};
+  bool pbr = false;
+  PbrDesc desc;
 };
 
 struct Mesh {
   std::vector<vec3> positions;
   std::vector<vec3> normals;  // empty, or one per position
+  // Vertex attributes, each empty or one per position: TEXCOORD_0 and TEXCOORD_1 (glTF's
+  // convention, (0, 0) the image's top-left), tangents (xyz, w = +-1 the bitangent's sign:
+  // b = cross(n, t) w; from the file, else generated where a material has a normal map),
+  // and COLOR_0 (linear RGBA).
+  std::vector<glm::vec2> texcoords[2];
+  std::vector<glm::vec4> tangents;
+  std::vector<glm::vec4> colors;
   std::vector<glm::uvec3> faces;
   std::vector<std::uint32_t> face_material;  // index into materials, one per face
   std::vector<MeshMaterial> materials;       // at least one
+  std::vector<TextureImage> images;          // decoded, as the materials' TextureSlots use them
   // Problems with the file's materials (a missing MTL file, unused textures): warnings for
   // a scene that uses them, and nothing to one that gives the mesh a material of its own.
   std::vector<std::string> material_warnings;
