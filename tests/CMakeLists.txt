@@ -62,8 +62,9 @@ if(NOT OCTRACE_SANITIZE)
     render_job_test.cpp
     scale_test.cpp
     materials_gpu_test.cpp
+    pathtrace_pbr_test.cpp
   )
-  target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main)
+  target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main PkgConfig::STB)
   target_compile_definitions(octrace_gpu_tests PRIVATE OCTRACE_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
   gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 

@@ -81,9 +81,9 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(FrameParams, selected_object),
     OT_MEMBER(FrameParams, flags),
     OT_MEMBER(FrameParams, accel_root_count),
-    OT_MEMBER(FrameParams, pad0),
-    OT_MEMBER(FrameParams, pad1),
-    OT_MEMBER(FrameParams, pad2),
+    OT_MEMBER(FrameParams, aperture_radius),
+    OT_MEMBER(FrameParams, focus_distance),
+    OT_MEMBER(FrameParams, pixel_spread),
     {"FrameParams.accel_root_list[0]", {offsetof(gpu::FrameParams, accel_root_list), sizeof(gpu::FrameParams)}},
     OT_MEMBER(EnvironmentParams, width),
     OT_MEMBER(EnvironmentParams, height),
@@ -148,12 +148,24 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(PbrMaterial, clearcoat_normal_texture.uv_scale),
     OT_MEMBER(PbrMaterial, clearcoat_normal_texture.texcoord),
     OT_MEMBER(PbrMaterial, clearcoat_normal_texture.pad),
+    OT_MEMBER(TriangleAttributes, uv_0),
+    OT_MEMBER(TriangleAttributes, uv_1),
+    OT_MEMBER(TriangleAttributes, uv_2),
+    OT_MEMBER(TriangleAttributes, tangent_0),
+    OT_MEMBER(TriangleAttributes, tangent_1),
+    OT_MEMBER(TriangleAttributes, tangent_2),
+    OT_MEMBER(TriangleAttributes, flags),
+    OT_MEMBER(TriangleAttributes, color_01),
+    OT_MEMBER(TriangleAttributes, color_2),
+    OT_MEMBER(TriangleAttributes, pad0),
+    OT_MEMBER(TriangleAttributes, pad1),
 };
 
 // One unsized array per struct type (named a_<struct>), all read so that every member is active.
 const char* kStructs[] = {"Triangle",          "TriangleNormals", "Sphere",     "Material",   "Light",
                           "OctreeNode",        "BvhNode",         "RayQuery",   "HitRecord",  "FrameParams",
-                          "EnvironmentParams", "TextureDesc",     "TextureRef", "PbrMaterial"};
+                          "EnvironmentParams", "TextureDesc",     "TextureRef", "PbrMaterial",
+                          "TriangleAttributes"};
 
 std::string probe_source() {
   std::string src = "#version 430\nlayout(local_size_x = 1) in;\n";
@@ -163,7 +175,7 @@ std::string probe_source() {
     src +=
         "layout(std430, binding = " + std::to_string(binding++) + ") buffer B" + s + " { " + s + " a_" + s + "[]; };\n";
   }
-  src += "layout(std430, binding = 15) buffer Out { uint sink[]; };\nvoid main() { uint h = 0u;\n";
+  src += "layout(std430, binding = " + std::to_string(binding) + ") buffer Out { uint sink[]; };\nvoid main() { uint h = 0u;\n";
   return src;
 }
 
@@ -173,7 +185,8 @@ std::string probe_read(const std::string& object, const std::string& member) {
   static const std::set<std::string> vec3s = {"v0",           "e1",          "e2",        "center",  "albedo",
                                               "emission",     "bmin",        "bmax",      "origin",  "dir",
                                               "cam_position", "cam_forward", "cam_right", "cam_up",  "background",
-                                              "accel_min",    "accel_max",   "uv_offset", "uv_scale"};
+                                              "accel_min",    "accel_max",   "uv_offset", "uv_scale",
+                                              "uv_0",         "uv_1",        "uv_2",      "color_01", "color_2"};
   const std::string leaf = member.substr(member.rfind('.') + 1);             // of a nested struct's member
   bool vector = vec3s.count(leaf) || member.find('[') != std::string::npos;  // arrays are of uvec4
   return "floatBitsToUint(float(" + object + "." + member + (vector ? ".x" : "") + "))";

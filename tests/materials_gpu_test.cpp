@@ -89,7 +89,7 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
   env_buf.bind(OT_BINDING_ENVIRONMENT);
   texels.bind(OT_BINDING_TEXELS);
   textures.bind(OT_BINDING_TEXTURES);
-  energy_buf.bind(OT_BINDING_GGX_ENERGY);
+  energy_buf.bind_uniform(OT_UBO_GGX_ENERGY);
   glUseProgram(program);
   glDispatchCompute(n / 64, 1, 1);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);

@@ -53,7 +53,7 @@ struct Surfaces {
   }
   glsl::SurfaceKernel::PbrSurface at(const gpu::PbrMaterial& m, vec4 uv = vec4(0.3f, 0.6f, 0.7f, 0.2f),
                                      vec4 color = vec4(1.0f), vec4 tangent = vec4(1, 0, 0, 1)) {
-    return k.pbr_surface(m, uv, color, vec3(0, 0, 1), tangent, 0.0f);
+    return k.pbr_surface(m, uv, color, vec3(0, 0, 1), tangent, -100.0f);  // level 0
   }
 };
 

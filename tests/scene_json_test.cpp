@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "image/image.h"
+#include "support/error_message.h"
 #include "support/test_scenes.h"
 
 namespace ot {
@@ -298,6 +300,84 @@ TEST(SceneJson, ShippedScenesLoad) {
                            "cornell-empty.json"}) {
     EXPECT_NO_THROW(load_scene(std::string(OCTRACE_SCENE_DIR) + "/" + name)) << name;
   }
+}
+
+// The material, environment and lens fields: values, and errors naming the field path.
+TEST(SceneJson, PbrMaterialEnvironmentAndLens) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "octrace_scene_pbr";
+  std::filesystem::create_directories(dir);
+  Image sky(4, 2);
+  for (vec3& p : sky.pixels) p = vec3(2.0f);
+  write_image(dir / "sky.pfm", sky);
+  write_image(dir / "tex.png", sky);
+  std::ofstream(dir / "broken.png") << "not a PNG";
+  auto scene_with = [&](const std::string& body) {
+    std::ofstream(dir / "s.json") << "{" << kCam << ", " << body << "}";
+    return dir / "s.json";
+  };
+  Scene s = load_scene(scene_with(R"("environment": {"file": "sky.pfm", "intensity": 0.5, "rotate_deg": 90, "visible": false},
+    "materials": {"gold": {"type": "pbr", "base_color": [1, 0.8, 0.3, 0.9], "metallic": 1, "roughness": 0.25,
+                           "ior": 1.45, "transmission": 0.1, "clearcoat": 0.5, "clearcoat_roughness": 0.2,
+                           "emission": [1, 2, 3], "emission_strength": 2, "alpha_mode": "mask", "alpha_cutoff": 0.3,
+                           "base_color_texture": "tex.png", "emission_texture": "tex.png", "normal_texture": "tex.png"}})"));
+  ASSERT_EQ(s.materials.size(), 1u);
+  const Material& m = s.materials[0];
+  EXPECT_EQ(m.type, MaterialType::Pbr);
+  EXPECT_EQ(m.pbr.base_color, glm::vec4(1, 0.8f, 0.3f, 0.9f));
+  EXPECT_FLOAT_EQ(m.pbr.roughness, 0.25f);
+  EXPECT_FLOAT_EQ(m.pbr.ior, 1.45f);
+  EXPECT_EQ(m.pbr.emission, vec3(2, 4, 6));
+  EXPECT_EQ(m.emission, vec3(2, 4, 6));  // what light sampling weighs
+  EXPECT_EQ(m.pbr.alpha_mode, OT_ALPHA_MASK);
+  // The same file as sRGB (base colour, emission) is one image; as linear (normals) another.
+  ASSERT_EQ(s.images.size(), 2u);
+  EXPECT_EQ(m.pbr.base_color_texture.image, m.pbr.emission_texture.image);
+  EXPECT_NE(m.pbr.base_color_texture.image, m.pbr.normal_texture.image);
+  EXPECT_TRUE(s.images[static_cast<std::size_t>(m.pbr.base_color_texture.image)].srgb);
+  EXPECT_FALSE(m.pbr.metallic_roughness_texture.present());
+  ASSERT_NE(s.environment.map, nullptr);
+  EXPECT_FALSE(s.environment.visible);
+  EXPECT_FLOAT_EQ(s.environment.map->params.intensity, 0.5f);
+  EXPECT_NEAR(s.environment.map->params.sin_rotation, 1.0f, 1e-6f);
+
+  Scene lens = test::scene_from_json(
+      R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "aperture_radius": 0.1, "focus_distance": 2}})");
+  EXPECT_FLOAT_EQ(lens.camera.aperture_radius, 0.1f);
+  EXPECT_FLOAT_EQ(lens.camera.focus(), 2.0f);
+  EXPECT_FLOAT_EQ(test::scene_from_json("{" + kCam + "}").camera.focus(), 1.0f);  // look_at's distance
+
+  auto error = [&](const std::string& body) {
+    return test::error_message([&] { load_scene(scene_with(body)); });
+  };
+  const struct {
+    std::string body, expected;
+  } cases[] = {
+      {R"("materials": {"m": {"type": "pbr", "roughness": 1.5}})", ":1: materials.m.roughness: 1.5 is out of range"},
+      {R"("materials": {"m": {"type": "pbr", "albedo": [1, 1, 1]}})", "materials.m.albedo: unknown field"},
+      {R"("materials": {"m": {"type": "pbr", "base_color": [1, 1]}})", "materials.m.base_color: expected an array"},
+      {R"("materials": {"m": {"type": "pbr", "alpha_mode": "dither"}})", "materials.m.alpha_mode: unknown alpha mode"},
+      {R"("materials": {"m": {"type": "pbr", "metallic": "yes"}})", "materials.m.metallic: expected a number"},
+      {R"("materials": {"m": {"type": "pbr", "base_color_texture": "missing.png"}})",
+       "missing.png: cannot read texture"},
+      {R"("materials": {"m": {"type": "pbr", "normal_texture": "broken.png"}})", "broken.png: cannot read texture"},
+      {R"("materials": {"m": {"type": "diffuse", "metallic": 1}})", "materials.m.metallic: unknown field"},
+      {R"("environment": {"file": "nothing.hdr"})", "nothing.hdr"},
+      {R"("environment": {"file": "sky.pfm", "intensity": -1})", "environment.intensity: -1"},
+      {R"("environment": {"file": "sky.pfm", "visible": 1})", "environment.visible: expected true or false"},
+      {R"("environment": {"file": "sky.pfm", "spin": 1})", "environment.spin: unknown field"},
+      {R"("environment": {})", "environment: missing field \"file\""},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = error(c.body);
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << c.body << ": " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+  EXPECT_NE(error_of(R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0], "aperture_radius": -1}})")
+                .find("camera.aperture_radius: -1 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0], "focus_distance": 0}})")
+                .find("camera.focus_distance: must be positive"),
+            std::string::npos);
 }
 
 }  // namespace

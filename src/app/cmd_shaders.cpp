@@ -52,6 +52,20 @@ void for_each_variant(Each each) {
   // The path tracer with the independent sampler (the other variants use Sobol's).
   each("pathtrace_octree_texel_independent.comp", "pathtrace.comp",
        {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}, {"OT_TEXEL_FETCH", "1"}, {"OT_SAMPLER_INDEPENDENT", "1"}});
+  // The path tracer with the material variants, on each accelerator: PBR materials,
+  // their cut-outs, the environment light, and all three together with storage reads.
+  const std::pair<const char*, gpu::Defines> materials[] = {
+      {"pbr", {{"OT_PBR", "1"}, {"OT_TEXEL_FETCH", "1"}}},
+      {"env", {{"OT_ENVIRONMENT", "1"}, {"OT_TEXEL_FETCH", "1"}}},
+      {"pbr_alpha_env", {{"OT_PBR", "1"}, {"OT_ALPHA", "1"}, {"OT_ENVIRONMENT", "1"}}},
+  };
+  for (const auto& [accel, accel_defines] : accels) {
+    for (const auto& [material, material_defines] : materials) {
+      gpu::Defines defines = accel_defines;
+      defines.insert(defines.end(), material_defines.begin(), material_defines.end());
+      each(fmt::format("pathtrace_{}_{}.comp", accel, material), "pathtrace.comp", defines);
+    }
+  }
   // The viewer's display pass: one variant per stage.
   for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) each(stage, stage, {});
 }

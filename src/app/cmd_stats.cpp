@@ -48,7 +48,11 @@ std::function<int()> add_stats_command(CLI::App& c) {
     j["root_list"] = s.root_list;
     j["max_leaf"] = s.max_leaf;
     j["bytes"] = s.bytes;
-    j["geometry_bytes"] = gpu.bytes();
+    j["geometry_bytes"] = gpu.bytes();  // everything build_gpu_scene made, textures included
+    j["pbr_materials"] = gpu.pbr.size();
+    j["textures"] = gpu.textures.textures.size();
+    j["texture_bytes"] = gpu.textures.bytes();
+    j["environment_bytes"] = gpu.environment ? gpu.environment->bytes() : 0;
     // What the GPU holds per triangle: geometry and the accelerator.
     j["gpu_bytes_per_triangle"] =
         gpu.triangles.empty() ? 0.0

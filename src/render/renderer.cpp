@@ -87,7 +87,7 @@ void Renderer::object_moved(std::size_t object) {
 void Renderer::update_params() {
   params_ = make_frame_params(scene_, gpu_scene_, width_, height_, max_depth_, seed_);
   set_accel_params(params_, accel_);
-  params_.flags = object_ids_ ? OT_FLAG_OBJECT_IDS : 0u;
+  if (object_ids_) params_.flags |= OT_FLAG_OBJECT_IDS;
   buffers_.upload_params(params_);
 }
 

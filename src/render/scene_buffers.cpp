@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cstring>
+
 #include "core/error.h"
+#include "scene/ggx_energy.h"
 
 namespace ot {
 namespace {
@@ -23,6 +26,7 @@ void SceneBuffers::upload_geometry(const GpuScene& scene) {
   bool sphere_free = allow_specialize_ && scene.spheres.empty();
   if ((scene.prim_count() > kBruteUnrollFrom) != (prims_ > kBruteUnrollFrom) || sphere_free != sphere_free_)
     programs_.clear();
+  upload_materials(scene);
   prims_ = scene.prim_count();
   sphere_free_ = sphere_free;
   make_texel_views();
@@ -50,6 +54,34 @@ void SceneBuffers::upload_accel(const Accel& accel) {
   root_list_ = accel.root_list;
   make_texel_views();
   gpu::check_gl("accelerator upload");
+}
+
+// The PBR and environment buffers, where the scene has them (else none: the kernels
+// without OT_PBR / OT_ENVIRONMENT do not declare them).
+void SceneBuffers::upload_materials(const GpuScene& scene) {
+  const bool environment = scene.environment != nullptr;
+  if (scene.has_pbr() != pbr_ || scene.alpha != alpha_ || environment != environment_) programs_.clear();
+  pbr_ = scene.has_pbr();
+  alpha_ = scene.alpha;
+  environment_ = environment;
+  if (pbr_) {
+    pbr_materials_ = gpu::Buffer("PBR-material", scene.pbr, gl_);
+    attributes_ = gpu::Buffer("vertex-attribute", scene.attributes, gl_);
+    texels_ = gpu::Buffer("texture-texel", scene.textures.texels, gl_);
+    texture_descs_ = gpu::Buffer("texture", scene.textures.textures, gl_);
+    const auto table = ggx_energy_table();
+    ggx_energy_ = gpu::Buffer("GGX-energy", table.size() * sizeof(float), table.data(), gl_);
+  } else {
+    for (gpu::Buffer* b : {&pbr_materials_, &attributes_, &texels_, &texture_descs_, &ggx_energy_}) *b = gpu::Buffer();
+  }
+  if (!environment_) environment_map_ = gpu::Buffer();
+  if (environment_) {
+    const EnvironmentMap& env = *scene.environment;
+    std::vector<std::uint8_t> bytes(env.bytes());
+    std::memcpy(bytes.data(), &env.params, sizeof(env.params));
+    std::memcpy(bytes.data() + sizeof(env.params), env.data.data(), env.data.size() * sizeof(float));
+    environment_map_ = gpu::Buffer("environment", bytes, gl_);
+  }
 }
 
 // Views of the current buffers (octree nodes are 4 words, BVH nodes 8), and whether the
@@ -80,6 +112,14 @@ void SceneBuffers::bind() const {
   lights_.bind(OT_BINDING_LIGHTS);
   nodes_.bind(OT_BINDING_NODES);
   indices_.bind(OT_BINDING_INDICES);
+  if (pbr_) {
+    pbr_materials_.bind(OT_BINDING_PBR);
+    attributes_.bind(OT_BINDING_ATTRIBUTES);
+    texels_.bind(OT_BINDING_TEXELS);
+    texture_descs_.bind(OT_BINDING_TEXTURES);
+    ggx_energy_.bind_uniform(OT_UBO_GGX_ENERGY);
+  }
+  if (environment_) environment_map_.bind(OT_BINDING_ENVIRONMENT);
   if (texel_fetch_) {
     triangle_texels_.bind(OT_UNIT_TRIANGLES);
     index_texels_.bind(OT_UNIT_INDICES);
@@ -93,6 +133,9 @@ const gpu::Program& SceneBuffers::program(const std::string& file) {
   gpu::Defines defines;
   if (texel_fetch_) defines.emplace_back("OT_TEXEL_FETCH", "1");
   if (sphere_free_) defines.emplace_back("OT_NO_SPHERES", "1");
+  if (pbr_) defines.emplace_back("OT_PBR", "1");
+  if (alpha_) defines.emplace_back("OT_ALPHA", "1");
+  if (environment_) defines.emplace_back("OT_ENVIRONMENT", "1");
   if (sampler_ == SamplerKind::Independent) defines.emplace_back("OT_SAMPLER_INDEPENDENT", "1");
   if (accel_ == AccelKind::Octree) {
     defines.emplace_back("OT_ACCEL_OCTREE", "1");
@@ -119,7 +162,8 @@ void SceneBuffers::set_sampler(SamplerKind kind) {
 
 std::uint64_t SceneBuffers::bytes() const {
   return params_.bytes() + triangles_.bytes() + normals_.bytes() + spheres_.bytes() + materials_.bytes() +
-         lights_.bytes() + nodes_.bytes() + indices_.bytes();
+         lights_.bytes() + nodes_.bytes() + indices_.bytes() + pbr_materials_.bytes() + attributes_.bytes() +
+         texels_.bytes() + texture_descs_.bytes() + ggx_energy_.bytes() + environment_map_.bytes();
 }
 
 }  // namespace ot

@@ -6,7 +6,10 @@
 // view fits the driver's GL_MAX_TEXTURE_BUFFER_SIZE; otherwise, or when texel fetches are
 // switched off, the kernels read the storage buffers. For a scene without spheres the
 // kernels are compiled without sphere code (OT_NO_SPHERES, intersect.glsl) unless that
-// specialisation is switched off. Every variant gives the same answers.
+// specialisation is switched off. Every variant gives the same answers. The PBR
+// materials' code (OT_PBR: textures, vertex attributes, the glTF BSDF; OT_ALPHA: coverage
+// tests for cut-outs) and the environment light's (OT_ENVIRONMENT) are compiled only into
+// the kernels of scenes that have them, so the thesis's scenes run the kernels they always did.
 #pragma once
 #include <map>
 #include <memory>
@@ -36,6 +39,8 @@ public:
   std::uint64_t bytes() const;                       // every buffer uploaded
   bool texel_fetch() const { return texel_fetch_; }  // the kernels read by texel fetches
   bool sphere_free() const { return sphere_free_; }  // the kernels hold no sphere code
+  bool pbr() const { return pbr_; }                  // the kernels hold the PBR code
+  bool environment() const { return environment_; }  // ... the environment light's
   const gpu::GlInfo& gl() const { return gl_; }
 
 private:
@@ -46,7 +51,10 @@ private:
   bool allow_specialize_;
   bool texel_fetch_ = false;
   bool sphere_free_ = false;
+  void upload_materials(const GpuScene& scene);
   gpu::Buffer params_, triangles_, normals_, spheres_, materials_, lights_, nodes_, indices_;
+  gpu::Buffer pbr_materials_, attributes_, texels_, texture_descs_, ggx_energy_, environment_map_;
+  bool pbr_ = false, alpha_ = false, environment_ = false;
   gpu::TexelView triangle_texels_, index_texels_, node_texels_;
   AccelKind accel_ = AccelKind::None;
   SamplerKind sampler_ = SamplerKind::Sobol;

@@ -79,7 +79,9 @@ bool GpuScene::valid_prim(std::uint32_t prim) const {
 std::uint64_t GpuScene::bytes() const {
   return triangles.size() * sizeof(gpu::Triangle) + normals.size() * sizeof(gpu::TriangleNormals) +
          spheres.size() * sizeof(gpu::Sphere) + materials.size() * sizeof(gpu::Material) +
-         lights.size() * sizeof(gpu::Light);
+         lights.size() * sizeof(gpu::Light) + pbr.size() * sizeof(gpu::PbrMaterial) +
+         attributes.size() * sizeof(gpu::TriangleAttributes) + textures.bytes() +
+         (environment ? environment->bytes() : 0);
 }
 
 Aabb GpuScene::prim_bounds(std::uint32_t prim) const {
@@ -97,7 +99,7 @@ Aabb GpuScene::prim_bounds(std::uint32_t prim) const {
   return b;
 }
 
-GpuScene build_gpu_scene(const Scene& scene) {
+GpuScene build_gpu_scene(const Scene& scene, std::size_t max_texture_bytes) {
   GpuScene gpu;
   for (const Material& m : scene.materials) {
     gpu.materials.push_back({m.albedo, static_cast<std::uint32_t>(m.type), m.emission, m.ior});
@@ -110,6 +112,9 @@ GpuScene build_gpu_scene(const Scene& scene) {
   for (const WorldSphere& s : scene.spheres())
     gpu.spheres.push_back({s.center, s.radius, s.material, s.object, 0u, 0u});
   build_lights(gpu);
+  build_gpu_pbr(gpu, scene, max_texture_bytes);
+  gpu.environment = scene.environment.map;
+  gpu.environment_hidden = !scene.environment.visible;
   // Light sampling divides by the total in single precision (lights.glsl).
   if (!std::isfinite(gpu.light_power)) {
     throw Error(scene.file.string(),
@@ -131,6 +136,7 @@ void update_gpu_object(GpuScene& gpu, const Scene& scene, std::size_t object) {
     const WorldSphere& s = scene.spheres()[i];
     if (s.object == object) gpu.spheres[i] = {s.center, s.radius, s.material, s.object, 0u, 0u};
   }
+  write_object_attributes(gpu, scene, object);
   build_lights(gpu);
 }
 
@@ -158,6 +164,10 @@ gpu::FrameParams make_frame_params(const Scene& scene, const GpuScene& gpu, int 
   p.num_lights = static_cast<std::uint32_t>(gpu.lights.size());
   p.light_power = gpu.light_power;
   p.selected_object = OT_NO_OBJECT;
+  if (gpu.environment && gpu.environment_hidden) p.flags |= OT_FLAG_ENV_HIDDEN;
+  p.aperture_radius = cam.aperture_radius;
+  p.focus_distance = cam.focus();
+  p.pixel_spread = 2.0f * tan_half / static_cast<float>(height);
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "image/texture.h"
 #include "scene/scene.h"
 #include "shaders/layout.h"
 
@@ -21,6 +22,17 @@ struct GpuScene {
   // rewrites its range in place, and an edit may make a triangle degenerate or whole again.
   // The accelerators never reference them; only brute force tests them (and rejects them).
   std::uint32_t degenerate = 0;
+  // Scenes with a PBR material only (has_pbr): a PbrMaterial per material (zero for the
+  // others), the vertex attributes of every triangle, and the textures.
+  std::vector<gpu::PbrMaterial> pbr;
+  std::vector<gpu::TriangleAttributes> attributes;
+  TexturePack textures;
+  bool alpha = false;  // a PBR material is alpha MASK or BLEND: the kernels test coverage
+  // The environment light, or null; hidden: camera rays see the background instead.
+  std::shared_ptr<const EnvironmentMap> environment;
+  bool environment_hidden = false;
+
+  bool has_pbr() const { return !pbr.empty(); }
 
   std::uint32_t prim_count() const { return static_cast<std::uint32_t>(triangles.size() + spheres.size()); }
   // Bytes of the arrays above as uploaded (the accelerator's come on top).
@@ -30,7 +42,12 @@ struct GpuScene {
   Aabb prim_bounds(std::uint32_t prim) const;
 };
 
-GpuScene build_gpu_scene(const Scene& scene);
+// Throws ot::Error naming the scene file if its textures exceed max_texture_bytes.
+GpuScene build_gpu_scene(const Scene& scene, std::size_t max_texture_bytes = kDefaultTextureBytes);
+// The PBR arrays of a scene with PBR materials (gpu_pbr.cpp; build_gpu_scene calls it).
+void build_gpu_pbr(GpuScene& gpu, const Scene& scene, std::size_t max_texture_bytes);
+// Rewrites one object's vertex attributes (tangents follow its transform).
+void write_object_attributes(GpuScene& gpu, const Scene& scene, std::size_t object);
 // Rewrites one object's primitives after Scene::set_transform, and the light table.
 void update_gpu_object(GpuScene& gpu, const Scene& scene, std::size_t object);
 

@@ -19,6 +19,7 @@ struct MicrofacetFunctions : Functions {
 // The glTF metallic-roughness BSDF, over the GGX energy table (pbr_buffers.glsl in GLSL).
 struct MaterialFunctions : MicrofacetFunctions {
   std::span<const float> ggx_energy = ot::ggx_energy_table();
+  float ggx_energy_at(uint i) const { return ggx_energy[i]; }
 #include "shaders/pbr.glsl"
 };
 

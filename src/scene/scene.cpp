@@ -12,6 +12,8 @@ mat4 Transform::matrix() const {
   return glm::scale(m, scale);
 }
 
+bool Object::mirrored() const { return glm::determinant(mat3(transform.matrix())) < 0.0f; }
+
 std::uint32_t Scene::triangle_count(std::size_t object) const {
   std::size_t end = object + 1 < objects.size() ? object_first_triangle_[object + 1] : triangles_.size();
   return static_cast<std::uint32_t>(end - object_first_triangle_[object]);
@@ -67,7 +69,7 @@ void Scene::write_world(std::size_t object, std::uint32_t first_triangle, std::u
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     WorldTriangle& t = triangles_[first_triangle + f];
     for (int k = 0; k < 3; ++k) {
-      std::uint32_t v = mesh.faces[f][mirrored && k > 0 ? 3 - k : k];
+      std::uint32_t v = mesh.faces[f][mesh_corner(mirrored, k)];
       t.p[k] = point(mesh.positions[v]);
       // A zero or broken normal stays zero: that triangle is shaded flat (gpu_scene.cpp).
       vec3 n = has_normals ? normal_matrix * mesh.normals[v] : vec3(0.0f);

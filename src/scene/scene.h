@@ -11,32 +11,59 @@
 
 #include "core/math.h"
 #include "core/names.h"
+#include "scene/environment.h"
 #include "scene/mesh.h"
+#include "scene/pbr_desc.h"
 #include "shaders/layout.h"
 
 namespace ot {
 
 // The values are the shaders' OT_MAT_* (a material's type goes to the GPU as it is).
-enum class MaterialType : std::uint32_t { Diffuse = OT_MAT_DIFFUSE, Mirror = OT_MAT_MIRROR, Glass = OT_MAT_GLASS };
-static_assert(OT_MAT_DIFFUSE == 0u && OT_MAT_MIRROR == 1u && OT_MAT_GLASS == 2u,
+enum class MaterialType : std::uint32_t {
+  Diffuse = OT_MAT_DIFFUSE,
+  Mirror = OT_MAT_MIRROR,
+  Glass = OT_MAT_GLASS,
+  Pbr = OT_MAT_PBR
+};
+static_assert(OT_MAT_DIFFUSE == 0u && OT_MAT_MIRROR == 1u && OT_MAT_GLASS == 2u && OT_MAT_PBR == 3u,
               "kMaterialTypeNames is indexed by type");
-inline constexpr NameTable<MaterialType, 3> kMaterialTypeNames{{"diffuse", "mirror", "glass"}};
+inline constexpr NameTable<MaterialType, 4> kMaterialTypeNames{{"diffuse", "mirror", "glass", "pbr"}};
 
+// Diffuse, mirror and glass use albedo, emission and ior; a PBR material (glTF 2.0
+// metallic-roughness) uses `pbr`, whose texture slots index Scene::images, and keeps
+// albedo = its base colour and emission = its emission for what reads only those (light
+// power, the albedo AOV).
 struct Material {
   std::string name;
   MaterialType type = MaterialType::Diffuse;
   vec3 albedo{0.8f};
   vec3 emission{0.0f};
   float ior = 1.5f;
+  PbrDesc pbr;
   bool emissive() const { return emission.x > 0.0f || emission.y > 0.0f || emission.z > 0.0f; }
 };
 
+// A pinhole camera, or a thin lens when aperture_radius > 0: in focus at focus_distance
+// along the view axis (0: at look_at's distance).
 struct Camera {
   vec3 position{0.0f, 0.0f, 1.0f};
   vec3 look_at{0.0f};
   vec3 up{0.0f, 1.0f, 0.0f};
   float fov_y = 39.3f;  // degrees
   float near_clip = 0.0f;
+  float aperture_radius = 0.0f;
+  float focus_distance = 0.0f;
+  float focus() const { return focus_distance > 0.0f ? focus_distance : glm::length(look_at - position); }
+};
+
+// The environment light (scene file's "environment"): an equirectangular map, lighting
+// the scene and seen by camera rays unless `visible` is false (they then see background).
+struct EnvironmentSettings {
+  std::filesystem::path file;  // empty: no environment
+  float intensity = 1.0f;
+  float rotate_deg = 0.0f;
+  bool visible = true;
+  std::shared_ptr<const EnvironmentMap> map;  // built with intensity and rotate_deg
 };
 
 struct RenderSettings {
@@ -73,6 +100,8 @@ struct Object {
   std::uint32_t mesh_material_base = 0;
   std::filesystem::path file;
   Transform transform;
+  // The transform mirrors (an odd number of negative scales): triangles are wound the other way.
+  bool mirrored() const;
 };
 
 // One world-space triangle; `vertex_normals` is false for flat shading.
@@ -83,6 +112,10 @@ struct WorldTriangle {
   std::uint32_t material = 0;
   std::uint32_t object = 0;
 };
+
+// Which corner of a mesh face is corner k of its world triangle: a mirroring transform
+// reverses the winding (Scene::write_world).
+inline int mesh_corner(bool mirrored, int k) { return mirrored && k > 0 ? 3 - k : k; }
 
 struct WorldSphere {
   vec3 center;
@@ -97,7 +130,9 @@ public:
   Camera camera;
   RenderSettings render;
   vec3 background{0.0f};
+  EnvironmentSettings environment;
   std::vector<Material> materials;
+  std::vector<TextureImage> images;  // the PBR materials' textures (TextureSlot::image)
   std::vector<Object> objects;
 
   // World-space geometry of all objects, in object order.

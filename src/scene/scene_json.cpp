@@ -1,13 +1,33 @@
-// The scene file reader: JSON (comments allowed) parsed through a SAX handler that
-// remembers the line of every field, then checked field by field against the format
-// in the README. Every error names the file, the line and the field.
+// The scene file's schema, checked field by field on the document json_reader.h parses
+// (the README's "Scene files" shows it as an example). Every error names the file, the
+// line and the field path. The fields, their types and ranges (defaults in brackets):
+//
+//   camera       position, look_at: [x,y,z]; up [0,1,0]; fov_y (0.001..179.9) [39.3];
+//                near_clip >= 0 [0]; aperture_radius >= 0 [0: pinhole];
+//                focus_distance > 0 [distance to look_at]
+//   render       width, height 1..32768 [600]; spp 1..2^24 [1000]; max_depth 0..1024 [8];
+//                seed 0..2^32-1 [0]
+//   background   [r,g,b] >= 0 [0]
+//   environment  file (.hdr/.exr/.pfm/.png, relative to the scene file); intensity >= 0 [1];
+//                rotate_deg [0]; visible [true]
+//   materials    NAME: type diffuse | mirror | glass | pbr [diffuse]
+//     diffuse, mirror, glass: albedo [r,g,b] in [0,1] [0.8; glass 1]; emission >= 0 [0];
+//                ior 0.001..100 (glass only) [1.5]
+//     pbr        base_color [r,g,b] or [r,g,b,a] in [0,1] [1]; metallic, roughness in [0,1]
+//                [1]; ior 1..10 [1.5]; transmission, clearcoat, clearcoat_roughness in
+//                [0,1] [0]; emission [r,g,b] >= 0 [0]; emission_strength >= 0 [1];
+//                alpha_mode opaque | mask | blend [opaque]; alpha_cutoff in [0,1] [0.5];
+//                normal_scale [1]; base_color_texture, metallic_roughness_texture,
+//                normal_texture, emission_texture: image files relative to the scene file
+//   objects      sphere: center, radius (0..1e5], material
+//                quad: origin, edge_u, edge_v, material
+//                mesh: file, material [the file's own], transform {scale (number or
+//                [sx,sy,sz], not 0) [1], rotate_deg [0], translate [0]}
+#include "scene/json_reader.h"
+
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
 #include <map>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/error.h"
 #include "core/file.h"
@@ -16,217 +36,27 @@
 namespace ot {
 namespace {
 
-// ordered_json keeps the file's order of materials and fields.
-using json = nlohmann::ordered_json;
+using json_reader::json;
+using json_reader::Reader;
 
-// Input iterator over the text that counts the newlines the JSON lexer has consumed.
-class LineCountingIterator {
-public:
-  using iterator_category = std::input_iterator_tag;
-  using value_type = char;
-  using difference_type = std::ptrdiff_t;
-  using pointer = const char*;
-  using reference = const char&;
-
-  LineCountingIterator(const char* p, int* line) : p_(p), line_(line) {}
-  reference operator*() const { return *p_; }
-  LineCountingIterator& operator++() {
-    if (*p_ == '\n') ++*line_;
-    ++p_;
-    return *this;
-  }
-  LineCountingIterator operator++(int) {
-    LineCountingIterator old = *this;
-    ++*this;
-    return old;
-  }
-  bool operator==(const LineCountingIterator& other) const { return p_ == other.p_; }
-
-private:
-  const char* p_;
-  int* line_;
-};
-
-// Builds the DOM like nlohmann's own parser, and records "path" -> line for each field
-// and array element (paths look like objects[2].material).
-class LineTrackingBuilder : public nlohmann::json_sax<json> {
-public:
-  explicit LineTrackingBuilder(const int* line) : line_(line) {}
-
-  json root;
-  std::map<std::string, int> lines;
-  std::string error;
-  int error_line = 0;
-
-  bool null() override { return place(nullptr); }
-  bool boolean(bool v) override { return place(v); }
-  bool number_integer(number_integer_t v) override { return place(v); }
-  bool number_unsigned(number_unsigned_t v) override { return place(v); }
-  bool number_float(number_float_t v, const string_t&) override { return place(v); }
-  bool string(string_t& v) override { return place(v); }
-  bool binary(binary_t&) override { return fail("binary values are not JSON"); }
-  bool start_object(std::size_t) override { return open(json::object()); }
-  bool end_object() override { return close(); }
-  bool start_array(std::size_t) override { return open(json::array()); }
-  bool end_array() override { return close(); }
-  bool key(string_t& k) override {
-    if (stack_.back()->contains(k)) return fail(fmt::format("{}: field given twice", join(k)));
-    key_ = k;
-    lines[join(k)] = *line_;
-    return true;
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& ex) override {
-    std::string what = ex.what();
-    if (auto colon = what.find(": "); what.find("parse error") != std::string::npos && colon != std::string::npos) {
-      what = what.substr(colon + 2);
-    }
-    return fail("invalid JSON: " + what);
-  }
-
-private:
-  std::string join(const std::string& k) const {
-    return paths_.empty() || paths_.back().empty() ? k : paths_.back() + "." + k;
-  }
-
-  // Places a value in the current container; returns the path it got.
-  std::string put(json value, json** slot) {
-    if (stack_.empty()) {
-      root = std::move(value);
-      *slot = &root;
-      return "";
-    }
-    json& parent = *stack_.back();
-    if (parent.is_object()) {
-      *slot = &(parent[key_] = std::move(value));
-      return join(key_);
-    }
-    std::string path = fmt::format("{}[{}]", paths_.back(), parent.size());
-    lines[path] = *line_;
-    parent.push_back(std::move(value));
-    *slot = &parent.back();
-    return path;
-  }
-  bool place(json value) {
-    json* slot = nullptr;
-    put(std::move(value), &slot);
-    return true;
-  }
-  bool open(json value) {
-    // A scene is a few levels deep; a file of nested brackets would otherwise cost memory
-    // quadratic in its depth (every level's path holds its parents').
-    if (stack_.size() >= kMaxDepth) return fail(fmt::format("nested more than {} levels deep", kMaxDepth));
-    json* slot = nullptr;
-    std::string path = put(std::move(value), &slot);
-    stack_.push_back(slot);
-    paths_.push_back(path);
-    return true;
-  }
-  bool close() {
-    stack_.pop_back();
-    paths_.pop_back();
-    return true;
-  }
-  bool fail(const std::string& message) {
-    error = message;
-    error_line = *line_;
-    return false;
-  }
-
-  static constexpr std::size_t kMaxDepth = 64;
-  const int* line_;
-  std::vector<json*> stack_;
-  std::vector<std::string> paths_;
-  std::string key_;
-};
-
-// Typed, range-checked access to the parsed document; failures name file, line and field.
-class Reader {
-public:
-  Reader(std::string file, std::map<std::string, int> lines) : file_(std::move(file)), lines_(std::move(lines)) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
-    throw Error(file_, line_of(path), path.empty() ? message : path + ": " + message);
-  }
-
-  void only(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) const {
-    if (!obj.is_object()) fail(path, fmt::format("expected an object, got {}", describe(obj)));
-    for (const auto& [key, value] : obj.items()) {
-      bool known = false;
-      for (const char* a : allowed) known = known || key == a;
-      if (!known) fail(sub(path, key), fmt::format("unknown field (expected one of: {})", fmt::join(allowed, ", ")));
-    }
-  }
-
-  const json* find(const json& obj, const char* key) const {
-    auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-  const json& require(const json& obj, const std::string& path, const char* key) const {
-    const json* j = find(obj, key);
-    if (!j) fail(path, fmt::format("missing field \"{}\"", key));
-    return *j;
-  }
-
-  double number(const json& j, const std::string& path, double lo, double hi) const {
-    if (!j.is_number()) fail(path, fmt::format("expected a number, got {}", describe(j)));
-    double v = j.get<double>();
-    if (!std::isfinite(v) || v < lo || v > hi) fail(path, fmt::format("{} is out of range [{}, {}]", j.dump(), lo, hi));
-    return v;
-  }
-  float real(const json& j, const std::string& path, double lo = -1e30, double hi = 1e30) const {
-    return static_cast<float>(number(j, path, lo, hi));
-  }
-  long long integer(const json& j, const std::string& path, long long lo, long long hi) const {
-    if (!j.is_number_integer()) fail(path, fmt::format("expected an integer, got {}", describe(j)));
-    bool out = j.is_number_unsigned() ? j.get<unsigned long long>() > static_cast<unsigned long long>(hi) ||
-                                            static_cast<long long>(j.get<unsigned long long>()) < lo
-                                      : j.get<long long>() < lo || j.get<long long>() > hi;
-    if (out) {
-      fail(path, fmt::format("{} is out of range [{}, {}]", j.dump(), lo, hi));
-    }
-    return j.get<long long>();
-  }
-  vec3 vector(const json& j, const std::string& path, double lo = -1e30, double hi = 1e30) const {
-    if (!j.is_array() || j.size() != 3) fail(path, fmt::format("expected an array of 3 numbers, got {}", describe(j)));
-    return {real(j[0], path + "[0]", lo, hi), real(j[1], path + "[1]", lo, hi), real(j[2], path + "[2]", lo, hi)};
-  }
-  const std::string& text(const json& j, const std::string& path) const {
-    if (!j.is_string()) fail(path, fmt::format("expected a string, got {}", describe(j)));
-    return j.get_ref<const std::string&>();
-  }
-
-  static std::string sub(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  static std::string describe(const json& j) {
-    std::string dumped = j.dump();
-    if (dumped.size() > 40) dumped = dumped.substr(0, 37) + "...";
-    return fmt::format("{} {}", j.type_name(), dumped);
-  }
-
-private:
-  int line_of(std::string path) const {
-    while (true) {
-      if (auto it = lines_.find(path); it != lines_.end()) return it->second;
-      auto cut = path.find_last_of(".[");
-      if (cut == std::string::npos) return 0;
-      path.resize(cut);
-    }
-  }
-
-  std::string file_;
-  std::map<std::string, int> lines_;
+// Images loaded for the scene's own materials, by (file, sRGB): each is loaded once.
+struct ImageCache {
+  std::map<std::pair<std::filesystem::path, bool>, std::int32_t> index;
 };
 
 void read_camera(const Reader& r, const json& j, Camera& cam) {
   const std::string p = "camera";
-  r.only(j, p, {"position", "look_at", "up", "fov_y", "near_clip"});
+  r.only(j, p, {"position", "look_at", "up", "fov_y", "near_clip", "aperture_radius", "focus_distance"});
   cam.position = r.vector(r.require(j, p, "position"), "camera.position");
   cam.look_at = r.vector(r.require(j, p, "look_at"), "camera.look_at");
   if (const json* up = r.find(j, "up")) cam.up = r.vector(*up, "camera.up");
   if (const json* fov = r.find(j, "fov_y")) cam.fov_y = r.real(*fov, "camera.fov_y", 1e-3, 179.9);
   if (const json* nc = r.find(j, "near_clip")) cam.near_clip = r.real(*nc, "camera.near_clip", 0.0, 1e30);
+  if (const json* a = r.find(j, "aperture_radius")) cam.aperture_radius = r.real(*a, "camera.aperture_radius", 0.0, 1e30);
+  if (const json* f = r.find(j, "focus_distance")) {
+    cam.focus_distance = r.real(*f, "camera.focus_distance", 0.0, 1e30);
+    if (cam.focus_distance <= 0.0f) r.fail("camera.focus_distance", "must be positive");
+  }
   vec3 view = cam.look_at - cam.position;
   if (glm::length(view) == 0.0f) r.fail("camera.look_at", "equals camera.position: the camera looks nowhere");
   // The camera's axes are computed in float (make_frame_params): their squares must not overflow.
@@ -249,11 +79,79 @@ void read_render(const Reader& r, const json& j, RenderSettings& s) {
     s.seed = static_cast<std::uint32_t>(r.integer(*v, "render.seed", 0, 0xFFFFFFFFll));
 }
 
-Material read_material(const Reader& r, const json& j, const std::string& name) {
+// An image a "pbr" material names, loaded once per (file, sRGB); errors name the file
+// and the field that asked for it.
+TextureSlot read_texture_field(const Reader& r, const json& j, const std::string& path, bool srgb, Scene& scene,
+                               ImageCache& cache) {
+  const std::string& name = r.text(j, path);
+  if (name.empty()) r.fail(path, "is empty");
+  const std::filesystem::path file = scene.file.parent_path() / name;
+  auto [it, added] = cache.index.try_emplace({file, srgb}, static_cast<std::int32_t>(scene.images.size()));
+  if (added) {
+    try {
+      scene.images.push_back(read_texture(file, srgb));
+    } catch (const Error& e) {
+      throw Error(fmt::format("{} (loaded for {} in {})", e.what(), path, scene.file.string()));
+    }
+  }
+  TextureSlot slot;
+  slot.image = it->second;
+  return slot;
+}
+
+void read_pbr(const Reader& r, const json& j, const std::string& p, Material& m, Scene& scene, ImageCache& cache) {
+  r.only(j, p,
+         {"type", "base_color", "metallic", "roughness", "ior", "transmission", "clearcoat", "clearcoat_roughness",
+          "emission", "emission_strength", "alpha_mode", "alpha_cutoff", "normal_scale", "base_color_texture",
+          "metallic_roughness_texture", "normal_texture", "emission_texture"});
+  PbrDesc& d = m.pbr;
+  if (const json* c = r.find(j, "base_color")) {
+    if (c->is_array() && c->size() == 4)
+      d.base_color = glm::vec4(r.vector(json::array({(*c)[0], (*c)[1], (*c)[2]}), p + ".base_color", 0.0, 1.0),
+                               r.real((*c)[3], p + ".base_color[3]", 0.0, 1.0));
+    else
+      d.base_color = glm::vec4(r.vector(*c, p + ".base_color", 0.0, 1.0), 1.0f);
+  }
+  auto unit = [&](const char* key, float& out) {
+    if (const json* v = r.find(j, key)) out = r.real(*v, p + "." + key, 0.0, 1.0);
+  };
+  unit("metallic", d.metallic);
+  unit("roughness", d.roughness);
+  unit("transmission", d.transmission);
+  unit("clearcoat", d.clearcoat);
+  unit("clearcoat_roughness", d.clearcoat_roughness);
+  unit("alpha_cutoff", d.alpha_cutoff);
+  if (const json* v = r.find(j, "ior")) d.ior = r.real(*v, p + ".ior", 1.0, 10.0);
+  if (const json* v = r.find(j, "normal_scale")) d.normal_scale = r.real(*v, p + ".normal_scale", -100.0, 100.0);
+  vec3 emission(0.0f);
+  float strength = 1.0f;
+  if (const json* e = r.find(j, "emission")) emission = r.vector(*e, p + ".emission", 0.0, 1e30);
+  if (const json* e = r.find(j, "emission_strength")) strength = r.real(*e, p + ".emission_strength", 0.0, 1e30);
+  d.emission = emission * strength;
+  if (const json* a = r.find(j, "alpha_mode")) {
+    const std::string& mode = r.text(*a, p + ".alpha_mode");
+    if (mode == "opaque") d.alpha_mode = OT_ALPHA_OPAQUE;
+    else if (mode == "mask") d.alpha_mode = OT_ALPHA_MASK;
+    else if (mode == "blend") d.alpha_mode = OT_ALPHA_BLEND;
+    else r.fail(p + ".alpha_mode", fmt::format("unknown alpha mode \"{}\" (expected opaque, mask or blend)", mode));
+  }
+  auto texture = [&](const char* key, bool srgb, TextureSlot& slot) {
+    if (const json* t = r.find(j, key)) slot = read_texture_field(r, *t, p + "." + key, srgb, scene, cache);
+  };
+  texture("base_color_texture", true, d.base_color_texture);
+  texture("metallic_roughness_texture", false, d.metallic_roughness_texture);
+  texture("normal_texture", false, d.normal_texture);
+  texture("emission_texture", true, d.emission_texture);
+  m.albedo = vec3(d.base_color);
+  m.emission = d.emission;
+  m.ior = d.ior;
+}
+
+Material read_material(const Reader& r, const json& j, const std::string& name, Scene& scene, ImageCache& cache) {
   const std::string p = "materials." + name;
-  r.only(j, p, {"type", "albedo", "emission", "ior"});
   Material m;
   m.name = name;
+  if (!j.is_object()) r.fail(p, fmt::format("expected an object, got {}", Reader::describe(j)));
   if (const json* t = r.find(j, "type")) {
     const std::string& type = r.text(*t, p + ".type");
     if (auto known = kMaterialTypeNames.find(type))
@@ -261,6 +159,11 @@ Material read_material(const Reader& r, const json& j, const std::string& name) 
     else
       r.fail(p + ".type", fmt::format("unknown material type \"{}\" (expected {})", type, kMaterialTypeNames.list()));
   }
+  if (m.type == MaterialType::Pbr) {
+    read_pbr(r, j, p, m, scene, cache);
+    return m;
+  }
+  r.only(j, p, {"type", "albedo", "emission", "ior"});
   if (m.type == MaterialType::Glass) m.albedo = vec3(1.0f);
   if (const json* a = r.find(j, "albedo")) m.albedo = r.vector(*a, p + ".albedo", 0.0, 1.0);
   if (const json* e = r.find(j, "emission")) m.emission = r.vector(*e, p + ".emission", 0.0, 1e30);
@@ -269,6 +172,26 @@ Material read_material(const Reader& r, const json& j, const std::string& name) 
     m.ior = r.real(*ior, p + ".ior", 1e-3, 100.0);
   }
   return m;
+}
+
+void read_environment(const Reader& r, const json& j, Scene& scene) {
+  const std::string p = "environment";
+  r.only(j, p, {"file", "intensity", "rotate_deg", "visible"});
+  EnvironmentSettings& env = scene.environment;
+  const std::string& file = r.text(r.require(j, p, "file"), p + ".file");
+  if (file.empty()) r.fail(p + ".file", "is empty");
+  env.file = scene.file.parent_path() / file;
+  if (const json* v = r.find(j, "intensity")) env.intensity = r.real(*v, p + ".intensity", 0.0, 1e30);
+  if (const json* v = r.find(j, "rotate_deg")) env.rotate_deg = r.real(*v, p + ".rotate_deg", -1e6, 1e6);
+  if (const json* v = r.find(j, "visible")) {
+    if (!v->is_boolean()) r.fail(p + ".visible", fmt::format("expected true or false, got {}", Reader::describe(*v)));
+    env.visible = v->get<bool>();
+  }
+  try {
+    env.map = std::make_shared<const EnvironmentMap>(load_environment(env.file, env.intensity, env.rotate_deg));
+  } catch (const Error& e) {
+    throw Error(fmt::format("{} (loaded for environment.file in {})", e.what(), scene.file.string()));
+  }
 }
 
 std::uint32_t material_ref(const Reader& r, const json& j, const std::string& path, const Scene& scene,
@@ -311,9 +234,41 @@ struct MeshCache {
   struct Entry {
     std::shared_ptr<const Mesh> mesh;
     bool warned = false;  // its material warnings were given
+    std::int32_t image_base = -1;  // where its images start in Scene::images, once appended
   };
   std::map<std::filesystem::path, Entry> meshes;
 };
+
+// A PBR material's texture slots, moved from the mesh's images to the scene's.
+void rebase_slots(PbrDesc& d, std::int32_t base) {
+  for (TextureSlot* t : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture,
+                         &d.emission_texture, &d.clearcoat_normal_texture}) {
+    if (t->present()) t->image += base;
+  }
+}
+
+// The mesh file's materials (and, once per file, its images) appended to the scene's.
+void append_mesh_materials(Scene& scene, const Object& o, MeshCache::Entry& entry) {
+  const Mesh& mesh = *entry.mesh;
+  if (entry.image_base < 0) {
+    entry.image_base = static_cast<std::int32_t>(scene.images.size());
+    scene.images.insert(scene.images.end(), mesh.images.begin(), mesh.images.end());
+  }
+  for (const MeshMaterial& mm : mesh.materials) {
+    Material m;
+    m.name = o.file.filename().string() + ":" + mm.name;
+    m.albedo = glm::clamp(mm.diffuse, vec3(0.0f), vec3(1.0f));
+    m.emission = glm::max(mm.emission, vec3(0.0f));
+    if (mm.pbr) {
+      m.type = MaterialType::Pbr;
+      m.pbr = mm.desc;
+      rebase_slots(m.pbr, entry.image_base);
+      m.emission = glm::max(m.pbr.emission, vec3(0.0f));
+      m.ior = m.pbr.ior;
+    }
+    scene.materials.push_back(m);
+  }
+}
 
 Object read_object(const Reader& r, const json& j, const std::string& p, Scene& scene, std::size_t named,
                    MeshCache& cache, int index) {
@@ -367,13 +322,7 @@ Object read_object(const Reader& r, const json& j, const std::string& p, Scene& 
         entry.warned = true;
       }
       o.mesh_material_base = static_cast<std::uint32_t>(scene.materials.size());
-      for (const MeshMaterial& mm : mesh->materials) {
-        Material m;
-        m.name = o.file.filename().string() + ":" + mm.name;
-        m.albedo = glm::clamp(mm.diffuse, vec3(0.0f), vec3(1.0f));
-        m.emission = glm::max(mm.emission, vec3(0.0f));
-        scene.materials.push_back(m);
-      }
+      append_mesh_materials(scene, o, entry);
     }
   } else {
     r.fail(p + ".type", fmt::format("unknown object type \"{}\" (expected sphere, quad or mesh)", type));
@@ -384,25 +333,21 @@ Object read_object(const Reader& r, const json& j, const std::string& p, Scene& 
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::filesystem::path& file) {
-  int line = 1;
-  LineTrackingBuilder builder(&line);
-  const char* begin = text.data();
-  json::sax_parse(LineCountingIterator(begin, &line), LineCountingIterator(begin + text.size(), &line), &builder,
-                  json::input_format_t::json, true, true);
-  if (!builder.error.empty()) throw Error(file.string(), builder.error_line, builder.error);
-
-  Reader r(file.string(), builder.lines);
-  const json& root = builder.root;
-  r.only(root, "", {"camera", "render", "background", "materials", "objects"});
+  const json_reader::Document doc = json_reader::parse_document(text, file.string());
+  Reader r(file.string(), doc.lines);
+  const json& root = doc.root;
+  r.only(root, "", {"camera", "render", "background", "environment", "materials", "objects"});
   Scene scene;
   scene.file = file;
   read_camera(r, r.require(root, "", "camera"), scene.camera);
   if (const json* j = r.find(root, "render")) read_render(r, *j, scene.render);
   if (const json* j = r.find(root, "background")) scene.background = r.vector(*j, "background", 0.0, 1e30);
+  if (const json* j = r.find(root, "environment")) read_environment(r, *j, scene);
   if (const json* j = r.find(root, "materials")) {
     if (!j->is_object())
       r.fail("materials", fmt::format("expected an object of named materials, got {}", Reader::describe(*j)));
-    for (const auto& [name, value] : j->items()) scene.materials.push_back(read_material(r, value, name));
+    ImageCache images;
+    for (const auto& [name, value] : j->items()) scene.materials.push_back(read_material(r, value, name, scene, images));
   }
   const std::size_t named = scene.materials.size();
   if (const json* j = r.find(root, "objects")) {

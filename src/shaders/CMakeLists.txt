@@ -7,6 +7,6 @@ set(OCTRACE_SHADERS
   leaf.glsl shift_stack.glsl trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
   pathtrace.comp raycast.comp aov.comp tonemap.glsl display_resolve.comp display.vert display.frag
   microfacet.glsl pbr.glsl environment.glsl environment_buffer.glsl
-  texture.glsl texture_buffers.glsl pbr_buffers.glsl pbr_material.glsl)
+  texture.glsl texture_buffers.glsl pbr_buffers.glsl pbr_material.glsl attributes.glsl)
 set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)
 set(OCTRACE_SHADER_DIR ${CMAKE_CURRENT_SOURCE_DIR} PARENT_SCOPE)

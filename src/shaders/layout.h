@@ -32,6 +32,8 @@ using uint = std::uint32_t;
 #define OT_BINDING_HITS 11
 #define OT_BINDING_IDS 12
 #define OT_BINDING_AOV 17  // after the material bindings (13-16) below
+#define OT_BINDING_ATTRIBUTES 18  // TriangleAttributes per triangle (scenes with PBR materials)
+#define OT_BINDING_PBR 19         // PbrMaterial per material (scenes with PBR materials)
 
 // Texture units of the buffer-texture views of the traversal's data (OT_TEXEL_FETCH): the
 // triangle, primitive-index and node buffers, read as 32-bit unsigned texels (RGBA for
@@ -42,6 +44,7 @@ using uint = std::uint32_t;
 
 // FrameParams.flags
 #define OT_FLAG_OBJECT_IDS 1u  // pathtrace.comp writes the object each pixel's camera ray hit
+#define OT_FLAG_ENV_HIDDEN 2u  // camera rays that miss see `background`, not the environment
 
 #define OT_NO_PRIM 0xFFFFFFFFu
 #define OT_NO_OBJECT 0xFFFFFFFFu
@@ -57,6 +60,7 @@ using uint = std::uint32_t;
 #define OT_MAT_DIFFUSE 0u
 #define OT_MAT_MIRROR 1u
 #define OT_MAT_GLASS 2u
+#define OT_MAT_PBR 3u  // glTF metallic-roughness: PbrMaterial at the same index (OT_BINDING_PBR)
 
 #define OT_TRI_HAS_NORMALS 1u
 
@@ -158,9 +162,9 @@ struct FrameParams {
   uint selected_object;
   uint flags;
   uint accel_root_count;  // the octree's root list (accel.h): accel_root_list[0 .. count)
-  uint pad0;
-  uint pad1;
-  uint pad2;
+  float aperture_radius;  // thin lens (camera.glsl); 0: a pinhole
+  float focus_distance;   // along the view axis
+  float pixel_spread;     // the angle one pixel subtends at the image centre (ray cones)
   uvec4 accel_root_list[OT_ROOT_LIST_MAX / 4];  // primitive ids, four to an element
 };
 
@@ -184,7 +188,9 @@ struct HitRecord {
 #define OT_BINDING_ENVIRONMENT 13  // EnvironmentParams, then env_data[] (environment_buffer.glsl)
 #define OT_BINDING_TEXELS 14       // packed RGBA8 texels of every texture and mip level
 #define OT_BINDING_TEXTURES 15     // TextureDesc per texture
-#define OT_BINDING_GGX_ENERGY 16   // ggx_energy[] (pbr_buffers.glsl): scene/ggx_energy.h's table
+// The GGX energy table (pbr_buffers.glsl) is a uniform block: storage blocks are few (the
+// driver's GL_MAX_COMPUTE_SHADER_STORAGE_BLOCKS may be 16, and a PBR path tracer uses 15).
+#define OT_UBO_GGX_ENERGY 1
 
 // A glTF metallic-roughness material as pbr_material.glsl reads it (flags: the alpha mode
 // in bits 0-1, OT_PBR_DOUBLE_SIDED); factors multiply their textures, as glTF says.
@@ -268,6 +274,26 @@ struct PbrMaterial {
   uint flags;
   TextureRef normal_texture;            // tangent space, linear
   TextureRef clearcoat_normal_texture;  // tangent space, linear
+};
+
+// A triangle's vertex attributes for textured materials, per vertex k: TEXCOORD_0 in
+// uv_k.xy and TEXCOORD_1 in uv_k.zw (glTF's convention), the tangent octahedron-encoded
+// (packSnorm2x16, as TriangleNormals) with its bitangent sign in flags bit k (set: w = -1),
+// and COLOR_0 as two packHalf2x16 (rg, ba).
+#define OT_ATTR_TANGENTS 8u  // flags: the tangents are given (else generated from the normal)
+#define OT_ATTR_COLORS 16u   // flags: the colours are given (else white)
+struct TriangleAttributes {
+  vec4 uv_0;
+  vec4 uv_1;
+  vec4 uv_2;
+  uint tangent_0;
+  uint tangent_1;
+  uint tangent_2;
+  uint flags;
+  uvec4 color_01;  // vertex 0 (rg, ba), vertex 1 (rg, ba)
+  uvec2 color_2;
+  uint pad0;
+  uint pad1;
 };
 
 #ifdef __cplusplus

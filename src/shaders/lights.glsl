@@ -8,6 +8,8 @@ struct LightSample {
   vec3 normal;    // outward (front) normal at the point
   vec3 emission;  // radiance towards the shading point (0 from a back side)
   float pdf;
+  uint prim;  // the emitter
+  vec2 bary;  // triangles: the point's barycentrics of v1 and v2
 };
 
 float prim_area(uint prim) {
@@ -66,10 +68,13 @@ float light_pdf(uint prim, vec3 p, vec3 point, vec3 normal) {
 LightSample sample_light(vec3 p, float u_pick, vec2 u) {
   LightSample ls;
   uint prim = lights[light_pick(u_pick)].prim;
+  ls.prim = prim;
+  ls.bary = vec2(0.0f);
   ls.emission = materials[prim_material(prim)].emission;
   if (is_triangle(prim)) {
     Triangle tri = triangle_at(prim);
     vec2 b = sample_uniform_triangle(u);
+    ls.bary = b;
     ls.point = tri.v0 + b.x * tri.e1 + b.y * tri.e2;
     ls.normal = normalize(cross(tri.e1, tri.e2));
   } else {

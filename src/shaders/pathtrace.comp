@@ -1,9 +1,13 @@
 #version 430
 // The path tracer: one sample per pixel of one tile per dispatch, added to the
 // accumulation buffer (rgb sum, sample count). An iterative path loop with next-event
-// estimation on diffuse surfaces, combined with BSDF sampling by multiple importance
+// estimation on non-delta surfaces, combined with BSDF sampling by multiple importance
 // sampling (power heuristic), and Russian roulette. The accelerator is chosen at compile
 // time: trace_closest / trace_any come from exactly one trace_*.glsl.
+// Variants (scene_buffers.h): OT_PBR adds glTF materials (textures, vertex attributes,
+// the glTF BSDF); OT_ALPHA their cut-outs, which camera, path and shadow rays pass through;
+// OT_ENVIRONMENT the environment light, sampled beside the emitters (one of them chosen
+// per light sample) and seen by rays that leave the scene.
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -20,6 +24,19 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "bsdf.glsl"
 #include "surface.glsl"
 #include "lights.glsl"
+#ifdef OT_PBR
+#include "microfacet.glsl"
+#include "pbr_buffers.glsl"
+#include "pbr.glsl"
+#include "texture_buffers.glsl"
+#include "texture.glsl"
+#include "pbr_material.glsl"
+#include "attributes.glsl"
+#endif
+#ifdef OT_ENVIRONMENT
+#include "environment_buffer.glsl"
+#include "environment.glsl"
+#endif
 
 layout(std430, binding = OT_BINDING_ACCUM) buffer AccumBuffer { vec4 accum[]; };
 layout(std430, binding = OT_BINDING_IDS) writeonly buffer IdBuffer { uint ids[]; };
@@ -28,75 +45,291 @@ uniform uvec2 u_tile_origin;
 uniform uint u_sample_index;
 
 #define OT_RR_START_DEPTH 3u
+// The most cut-outs (alpha MASK / BLEND) one ray passes before it counts as blocked.
+#define OT_ALPHA_PASSES 16u
 
-// Direct light at a diffuse point by one light sample, weighted against BSDF sampling.
-vec3 direct_light(Surface s, vec3 albedo, OT_INOUT(Sampler) smp, uint depth, OT_INOUT(uint) rays,
+// The material at a hit: the scene's Material, and for a PBR material its textured
+// parameters and shading normal (outward).
+struct Shade {
+  Material m;
+  vec3 emission;
+#ifdef OT_PBR
+  PbrSurface pbr;
+#endif
+};
+
+// The ray cone of a path (ray cones for texture filtering): width at the last hit, spread angle.
+struct Cone {
+  float width;
+  float spread;
+};
+
+#ifdef OT_PBR
+HitAttributes shade_attributes(Hit hit, Surface s) { return hit_attributes(hit, s.n_out); }
+
+// Transmitting materials see the outward normal (pbr.glsl then knows inside from
+// outside); opaque ones the normal on the side the ray came from (two-sided surfaces).
+PbrSurface pbr_at(Hit hit, Surface s, float cone_width, float cos_hit) {
+  HitAttributes a = shade_attributes(hit, s);
+  PbrMaterial pm = pbr_materials[s.material];
+  vec3 n = pm.transmission > 0.0f && !s.front ? -s.ns : s.ns;
+  return pbr_surface(pm, a.uv, a.color, n, a.tangent, cone_lod(cone_width, cos_hit, a.uv_density));
+}
+#endif
+
+Shade shade_at(Hit hit, Surface s, Cone cone, float cos_hit) {
+  Shade sh;
+  sh.m = materials[s.material];
+  sh.emission = sh.m.emission;
+#ifdef OT_PBR
+  if (sh.m.type == OT_MAT_PBR) {
+    sh.pbr = pbr_at(hit, s, cone.width, cos_hit);
+    sh.emission = sh.pbr.emission;
+  }
+#endif
+  return sh;
+}
+
+#ifdef OT_ALPHA
+// A uniform number for the coverage test of one cut-out a ray meets (BLEND's stochastic
+// transparency), fixed by the sample, the bounce and how many cut-outs came before.
+float coverage_u(Sampler smp, uint depth, uint pass) {
+  uint h = ot_hash(smp.pixel_seed ^ ot_hash(smp.index * 0x9E3779B9u ^ ot_hash(depth * OT_ALPHA_PASSES + pass)));
+  return float(h >> 8u) * (1.0f / 16777216.0f);
+}
+
+// Whether a ray passes through the surface it hit (a hole of a MASK, or a BLEND's coverage).
+bool passes_through(Hit hit, vec3 o, vec3 d, float u) {
+  uint material = is_triangle(hit.prim) ? triangle_at(hit.prim).material
+                                        : spheres[hit.prim - params.num_triangles].material;
+  if (materials[material].type != OT_MAT_PBR) return false;
+  PbrMaterial pm = pbr_materials[material];
+  if ((pm.flags & OT_PBR_ALPHA_MODE_MASK) == OT_ALPHA_OPAQUE) return false;
+  Surface s = surface_at(hit, o, d);
+  HitAttributes a = shade_attributes(hit, s);
+  float alpha = pm.base_color.w * a.color.w * pbr_texture(pm.base_color_texture, a.uv, -100.0f, vec4(1.0f)).w;
+  return pbr_passes_through(pbr_coverage(pm, alpha), u);
+}
+#endif
+
+// The closest surface along a ray that stops it (cut-outs let it through); o moves past
+// the cut-outs passed, so that surface_at sees the ray that hit.
+Hit trace_surface(OT_INOUT(vec3) o, vec3 d, Sampler smp, uint depth, OT_INOUT(uint) rays) {
+  Hit hit = trace_closest(o, d, 0.0f, OT_INF);
+#ifdef OT_ALPHA
+  for (uint pass = 0u; hit.prim != OT_NO_PRIM && pass < OT_ALPHA_PASSES; ++pass) {
+    if (!passes_through(hit, o, d, coverage_u(smp, depth, pass))) break;
+    Surface s = surface_at(hit, o, d);
+    o = offset_ray_origin(s.p, -s.ng);
+    hit = trace_closest(o, d, 0.0f, OT_INF);
+    rays += 1u;
+  }
+#endif
+  return hit;
+}
+
+// Whether anything blocks the segment from -> to, or with `infinite` the ray from `from`
+// along the unit direction `to` (cut-outs let light through).
+bool occluded(vec3 from, vec3 to, bool infinite, Sampler smp, uint depth) {
+  vec3 d = infinite ? to : to - from;
+  float tmax = infinite ? OT_INF : 1.0f;
+#ifdef OT_ALPHA
+  for (uint pass = 0u; pass < OT_ALPHA_PASSES; ++pass) {
+    Hit hit = trace_closest(from, d, 0.0f, tmax);
+    if (hit.prim == OT_NO_PRIM) return false;
+    if (!passes_through(hit, from, d, coverage_u(smp, depth + 64u, pass))) return true;
+    Surface s = surface_at(hit, from, d);
+    from = offset_ray_origin(s.p, -s.ng);
+    if (!infinite) d = to - from;
+  }
+  return true;
+#else
+  return trace_any(from, d, 0.0f, tmax);
+#endif
+}
+
+#ifdef OT_ENVIRONMENT
+// The probability that a light sample goes to the environment rather than an emitter.
+float env_selection() { return params.num_lights == 0u ? 1.0f : 0.5f; }
+float emitter_selection() { return 1.0f - env_selection(); }
+#else
+float emitter_selection() { return 1.0f; }
+#endif
+
+// Radiance reaching a ray that leaves the scene.
+vec3 escaped(vec3 d, uint depth, bool prev_specular, float prev_pdf) {
+#ifdef OT_ENVIRONMENT
+  if (depth == 0u && (params.flags & OT_FLAG_ENV_HIDDEN) != 0u) return params.background;
+  float weight = 1.0f;
+  if (!prev_specular) weight = power_heuristic(prev_pdf, env_selection() * env_pdf(d));
+  return env_eval(d) * weight;
+#else
+  return params.background;
+#endif
+}
+
+// f cos and the BSDF-sampling density of a non-delta material towards wi.
+vec4 material_eval(Shade sh, Surface s, vec3 wo, vec3 wi) {
+#ifdef OT_PBR
+  if (sh.m.type == OT_MAT_PBR) {
+    return vec4(pbr_eval(sh.pbr.params, sh.pbr.normal, wo, wi), pbr_pdf(sh.pbr.params, sh.pbr.normal, wo, wi));
+  }
+#endif
+  return vec4(sh.m.albedo * OT_INV_PI * dot(s.ns, wi), diffuse_pdf(s.ns, wi));
+}
+
+// Whether light from wi can reach the material: from the side the path came from, or
+// through a transmitting PBR material.
+bool accepts(Shade sh, Surface s, vec3 wi) {
+#ifdef OT_PBR
+  if (sh.m.type == OT_MAT_PBR) return sh.pbr.params.transmission > 0.0f || dot(s.ng, wi) > 0.0f;
+#endif
+  return dot(s.ns, wi) > 0.0f && dot(s.ng, wi) > 0.0f;
+}
+
+// The radiance an emitter sample sends (PBR emitters: their textured emission there).
+vec3 light_emission(LightSample ls) {
+#ifdef OT_PBR
+  uint material = prim_material(ls.prim);
+  if (materials[material].type == OT_MAT_PBR && luminance(ls.emission) > 0.0f) {
+    Hit hit = Hit(0.0f, ls.prim, ls.bary);
+    Surface s;
+    s.n_out = ls.normal;
+    HitAttributes a = shade_attributes(hit, s);
+    PbrMaterial pm = pbr_materials[material];
+    vec4 e = pbr_texture(pm.emission_texture, a.uv, -100.0f, vec4(1.0f));
+    return pm.emission * vec3(e.x, e.y, e.z);
+  }
+#endif
+  return ls.emission;
+}
+
+// One light sample: the direction, the radiance arriving along it and its density (solid
+// angle, including the choice of light), and the point to test visibility to (for the
+// environment: none, the ray is unbounded).
+struct Incident {
+  vec3 wi;
+  vec3 radiance;
+  float pdf;
+  vec3 to;
+  bool infinite;
+};
+
+Incident sample_incident(Surface s, float u_pick, vec2 u) {
+  Incident inc = Incident(vec3(0.0f, 0.0f, 1.0f), vec3(0.0f), 0.0f, s.p, false);
+#ifdef OT_ENVIRONMENT
+  float p_env = env_selection();
+  if (u_pick < p_env) {
+    EnvSample es = env_sample(u);
+    return Incident(es.dir, es.radiance, es.pdf * p_env, es.dir, true);
+  }
+  u_pick = min((u_pick - p_env) / (1.0f - p_env), 0.99999994f);
+#endif
+  if (params.num_lights == 0u) return inc;
+  LightSample ls = sample_light(s.p, u_pick, u);
+  vec3 w = ls.point - s.p;
+  inc.wi = w / length(w);
+  inc.radiance = light_emission(ls);
+  inc.pdf = ls.pdf * emitter_selection();
+  inc.to = offset_ray_origin(ls.point, dot(ls.normal, inc.wi) < 0.0f ? ls.normal : -ls.normal);
+  return inc;
+}
+
+// Direct light at a non-delta point by one light sample, weighted against BSDF sampling.
+vec3 direct_light(Surface s, Shade sh, vec3 wo, OT_INOUT(Sampler) smp, uint depth, OT_INOUT(uint) rays,
                   OT_INOUT(uint) hits) {
   float u_pick = sampler_1d(smp, bounce_dim(depth, OT_DIM_LIGHT_PICK));
   vec2 u = sampler_2d(smp, bounce_dim(depth, OT_DIM_LIGHT));
-  if (params.num_lights == 0u) return vec3(0.0f);
-  LightSample ls = sample_light(s.p, u_pick, u);
-  vec3 w = ls.point - s.p;
-  float dist = length(w);
-  vec3 wi = w / dist;
-  float cos_s = dot(s.ns, wi);
-  if (ls.pdf <= 0.0f || cos_s <= 0.0f || dot(s.ng, wi) <= 0.0f || luminance(ls.emission) <= 0.0f) return vec3(0.0f);
-  vec3 from = offset_ray_origin(s.p, s.ng);
-  vec3 to = offset_ray_origin(ls.point, dot(ls.normal, wi) < 0.0f ? ls.normal : -ls.normal);
+  Incident inc = sample_incident(s, u_pick, u);
+  if (inc.pdf <= 0.0f || !accepts(sh, s, inc.wi) || luminance(inc.radiance) <= 0.0f) return vec3(0.0f);
+  vec3 from = offset_ray_origin(s.p, dot(s.ng, inc.wi) > 0.0f ? s.ng : -s.ng);
   rays += 1u;
   hits += 1u;  // a shadow ray finds either its light or an occluder
-  if (trace_any(from, to - from, 0.0f, 1.0f)) return vec3(0.0f);
-  float weight = power_heuristic(ls.pdf, diffuse_pdf(s.ns, wi));
-  return albedo * OT_INV_PI * cos_s * ls.emission * (weight / ls.pdf);
+  if (occluded(from, inc.to, inc.infinite, smp, depth)) return vec3(0.0f);
+  vec4 f = material_eval(sh, s, wo, inc.wi);
+  float weight = power_heuristic(inc.pdf, f.w);
+  return vec3(f) * inc.radiance * (weight / inc.pdf);
 }
 
-BsdfSample sample_material(Material m, Surface s, vec3 wo, OT_INOUT(Sampler) smp, uint depth) {
+BsdfSample sample_material(Shade sh, Surface s, vec3 wo, OT_INOUT(Sampler) smp, uint depth) {
   vec2 u = sampler_2d(smp, bounce_dim(depth, OT_DIM_BSDF));
+  Material m = sh.m;
   if (m.type == OT_MAT_MIRROR) return sample_mirror(m.albedo, s.ns, wo);
   if (m.type == OT_MAT_GLASS) return sample_glass(m.albedo, m.ior, s.front ? s.ns : -s.ns, wo, u.x);
+#ifdef OT_PBR
+  if (m.type == OT_MAT_PBR) {
+    float u_lobe = sampler_1d(smp, bounce_dim(depth, OT_DIM_BSDF_LOBE));
+    return pbr_sample(sh.pbr.params, sh.pbr.normal, wo, vec3(u_lobe, u));
+  }
+#endif
   return sample_diffuse(m.albedo, s.ns, u);
+}
+
+// Whether a sampled direction may continue the path: glass and transmitting PBR materials
+// may send it through the surface; a direction below the real surface otherwise (possible
+// with shading normals) ends the path.
+bool continues(Shade sh, float side) {
+  if (side > 0.0f) return true;
+  bool through = sh.m.type == OT_MAT_GLASS;
+#ifdef OT_PBR
+  through = through || (sh.m.type == OT_MAT_PBR && sh.pbr.params.transmission > 0.0f);
+#endif
+  return through && side < 0.0f;
+}
+
+bool has_smooth_bsdf(Shade sh) { return sh.m.type == OT_MAT_DIFFUSE || sh.m.type == OT_MAT_PBR; }
+
+// The first ray of a pixel sample: through a jittered point of the pixel, from the lens.
+void camera_ray(uvec2 pixel, OT_INOUT(Sampler) smp, OT_OUT(vec3) o, OT_OUT(vec3) d) {
+  d = camera_direction(vec2(pixel) + sampler_2d(smp, OT_DIM_PIXEL));
+  o = camera_origin(d);
+  if (params.aperture_radius > 0.0f) camera_thin_lens(o, d, sampler_2d(smp, OT_DIM_LENS));
 }
 
 // first_object: the object the camera ray hit, or OT_NO_OBJECT (for picking highlights).
 vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOUT(uint) hits, OT_OUT(uint) first_object) {
-  vec3 d = camera_direction(vec2(pixel) + sampler_2d(smp, OT_DIM_PIXEL));
-  vec3 o = camera_origin(d);
+  vec3 o;
+  vec3 d;
+  camera_ray(pixel, smp, o, d);
   vec3 radiance = vec3(0.0f);
   vec3 beta = vec3(1.0f);
   float prev_pdf = 0.0f;
   bool prev_specular = true;
   vec3 prev_p = o;
+  Cone cone = Cone(0.0f, params.pixel_spread);
   bool finished = false;
   first_object = OT_NO_OBJECT;
   for (uint depth = 0u; !finished; ++depth) {
     finished = true;  // every path of this body that does not `continue` ends the path
-    Hit hit = trace_closest(o, d, 0.0f, OT_INF);
+    Hit hit = trace_surface(o, d, smp, depth, rays);
     rays += 1u;
     if (hit.prim == OT_NO_PRIM) {
-      radiance += beta * params.background;
+      radiance += beta * escaped(d, depth, prev_specular, prev_pdf);
       break;
     }
     hits += 1u;
     Surface s = surface_at(hit, o, d);
     if (depth == 0u) first_object = s.object;
-    Material m = materials[s.material];
-    if (s.front && luminance(m.emission) > 0.0f) {
+    cone.width += cone.spread * hit.t;
+    Shade sh = shade_at(hit, s, cone, dot(s.ng, d));
+    if (s.front && luminance(sh.emission) > 0.0f) {
       float weight = 1.0f;
-      if (!prev_specular) weight = power_heuristic(prev_pdf, light_pdf(hit.prim, prev_p, s.p, s.n_out));
-      radiance += beta * m.emission * weight;
+      if (!prev_specular)
+        weight = power_heuristic(prev_pdf, emitter_selection() * light_pdf(hit.prim, prev_p, s.p, s.n_out));
+      radiance += beta * sh.emission * weight;
     }
     if (depth >= params.max_depth) break;
     vec3 wo = -d;
-    if (m.type == OT_MAT_DIFFUSE) radiance += beta * direct_light(s, m.albedo, smp, depth, rays, hits);
-    BsdfSample bs = sample_material(m, s, wo, smp, depth);
+    if (has_smooth_bsdf(sh)) radiance += beta * direct_light(s, sh, wo, smp, depth, rays, hits);
+    BsdfSample bs = sample_material(sh, s, wo, smp, depth);
     float side = dot(bs.wi, s.ng);
-    // Only glass may send the path through the surface; a direction below the real surface
-    // (possible with shading normals) ends the path.
-    if (bs.pdf <= 0.0f || !(side > 0.0f || (m.type == OT_MAT_GLASS && side < 0.0f))) break;
+    if (bs.pdf <= 0.0f || !continues(sh, side)) break;
     beta *= bs.weight;
     prev_pdf = bs.pdf;
     prev_specular = bs.specular;
     prev_p = s.p;
+    // A scattering lobe widens the cone; a delta one keeps it (flat-mirror approximation).
+    if (!bs.specular) cone.spread += sh.m.type == OT_MAT_DIFFUSE ? 1.0f : 0.25f;
     o = offset_ray_origin(s.p, side > 0.0f ? s.ng : -s.ng);
     d = bs.wi;
     if (depth + 1u >= OT_RR_START_DEPTH) {

@@ -22,7 +22,7 @@
 //                keeps 88 % of the energy at roughness 0.5 and 41 % at roughness 1, averaged
 //                over directions (tests/pbr_test.cpp SingleScatterEnergyLoss prints the
 //                figures); with the term a white metal keeps 100 % (within 1 %).
-// Reads ggx_energy[] (scene/ggx_energy.h's table; pbr_buffers.glsl declares it in GLSL).
+// Reads ggx_energy_at() (scene/ggx_energy.h's table; pbr_buffers.glsl declares it in GLSL).
 // Directions point away from the surface. n is the outward shading normal (not flipped
 // towards wo): wo below it is inside the material, eta flips to 1 / ior, and the reflecting
 // lobes act about -n (double-sided); the coat exists only on the outside.
@@ -67,15 +67,15 @@ PbrFrame pbr_frame(PbrParams m, vec3 n_out, vec3 wo) {
 
 float pbr_alpha(float roughness) { return clamp(roughness, 0.0f, 1.0f) * clamp(roughness, 0.0f, 1.0f); }
 
-// The energy table (ggx_energy[], layout.h): E(mu, alpha) bilinear, E_avg(alpha) linear.
+// The energy table (ggx_energy_at(), layout.h): E(mu, alpha) bilinear, E_avg(alpha) linear.
 float ggx_energy_albedo(float mu, float alpha) {
   float n1 = float(OT_GGX_ENERGY_N - 1);
   vec2 x = clamp(vec2(mu, alpha), 0.0f, 1.0f) * n1;
   uvec2 i = min(uvec2(x), uvec2(OT_GGX_ENERGY_N - 2));
   vec2 f = x - vec2(i);
   uint row = i.y * uint(OT_GGX_ENERGY_N) + i.x;
-  float a = mix(ggx_energy[row], ggx_energy[row + 1u], f.x);
-  float b = mix(ggx_energy[row + uint(OT_GGX_ENERGY_N)], ggx_energy[row + uint(OT_GGX_ENERGY_N) + 1u], f.x);
+  float a = mix(ggx_energy_at(row), ggx_energy_at(row + 1u), f.x);
+  float b = mix(ggx_energy_at(row + uint(OT_GGX_ENERGY_N)), ggx_energy_at(row + uint(OT_GGX_ENERGY_N) + 1u), f.x);
   return mix(a, b, f.y);
 }
 
@@ -83,7 +83,7 @@ float ggx_energy_average(float alpha) {
   float x = clamp(alpha, 0.0f, 1.0f) * float(OT_GGX_ENERGY_N - 1);
   uint i = min(uint(x), uint(OT_GGX_ENERGY_N - 2));
   uint base = uint(OT_GGX_ENERGY_N * OT_GGX_ENERGY_N);
-  return mix(ggx_energy[base + i], ggx_energy[base + i + 1u], x - float(i));
+  return mix(ggx_energy_at(base + i), ggx_energy_at(base + i + 1u), x - float(i));
 }
 
 // Kulla and Conty 2017: f cos_i of the energy single scattering loses on a GGX metal of

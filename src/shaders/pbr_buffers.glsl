@@ -1,4 +1,9 @@
-// GLSL only: the storage buffer pbr.glsl reads, the GGX energy table of scene/ggx_energy.h
-// (layout: OT_GGX_ENERGY_N in layout.h). The C++ mirror (material_kernels.h) holds it as a
-// member instead.
-layout(std430, binding = OT_BINDING_GGX_ENERGY) readonly buffer GgxEnergyBuffer { float ggx_energy[]; };
+// GLSL only: the GGX energy table pbr.glsl reads (scene/ggx_energy.h's floats; layout:
+// OT_GGX_ENERGY_N in layout.h), as a uniform block of vec4 (std140 packs a vec4 array
+// tightly, so the table's floats upload as they are). The C++ mirror (material_kernels.h)
+// holds the table as a member and defines the same ggx_energy_at.
+layout(std140, binding = OT_UBO_GGX_ENERGY) uniform GgxEnergyBlock {
+  vec4 ggx_energy4[(OT_GGX_ENERGY_N * OT_GGX_ENERGY_N + OT_GGX_ENERGY_N) / 4];
+};
+
+float ggx_energy_at(uint i) { return ggx_energy4[i >> 2u][i & 3u]; }

@@ -7,7 +7,8 @@
 // Parameters of pbr_surface: uv holds TEXCOORD_0 in xy and TEXCOORD_1 in zw (a TextureRef
 // picks one); n is the interpolated shading normal (unit, outward); vec3(tangent) the
 // interpolated tangent (need not be unit or orthogonal; vec3(0) gets a generated one) and
-// tangent.w = +-1; lod the mip level of the texture lookups (ray cones or differentials).
+// tangent.w = +-1; lod: log2 of the footprint's width in uv units (ray cones; a very
+// negative lod reads level 0), which pbr_texture turns into each texture's mip level.
 
 struct PbrSurface {
   PbrParams params;  // with the mapped normals: params.clearcoat_normal, and `normal`
@@ -31,8 +32,13 @@ vec3 normal_from_map(vec3 n, vec4 tangent, vec3 texel, float scale) {
 
 vec2 pbr_texcoord(TextureRef ref, vec4 uv) { return ref.texcoord == 1u ? vec2(uv.z, uv.w) : vec2(uv.x, uv.y); }
 
+// lod is texture-independent (log2 of the footprint's width in uv units, as ray cones
+// give it); each texture's level adds 0.5 log2 of its texels and of its transform's scale.
 vec4 pbr_texture(TextureRef ref, vec4 uv, float lod, vec4 fallback) {
-  return tex_sample(ref, pbr_texcoord(ref, uv), lod, fallback);
+  if (ref.texture == OT_NO_TEXTURE) return fallback;
+  TextureDesc t = textures[ref.texture];
+  float level = lod + 0.5f * log2(float(t.width) * float(t.height) * abs(ref.uv_scale.x * ref.uv_scale.y));
+  return tex_sample(ref, pbr_texcoord(ref, uv), level, fallback);
 }
 
 float pbr_coverage(PbrMaterial m, float alpha) {
