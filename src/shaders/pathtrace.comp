@@ -310,7 +310,9 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOU
     hits += 1u;
     Surface s = surface_at(hit, o, d);
     if (depth == 0u) first_object = s.object;
+#ifdef OT_PBR
     cone.width += cone.spread * hit.t;
+#endif
     Shade sh = shade_at(hit, s, cone, dot(s.ng, d));
     if (s.front && luminance(sh.emission) > 0.0f) {
       float weight = 1.0f;
@@ -328,8 +330,10 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOU
     prev_pdf = bs.pdf;
     prev_specular = bs.specular;
     prev_p = s.p;
+#ifdef OT_PBR
     // A scattering lobe widens the cone; a delta one keeps it (flat-mirror approximation).
     if (!bs.specular) cone.spread += sh.m.type == OT_MAT_DIFFUSE ? 1.0f : 0.25f;
+#endif
     o = offset_ray_origin(s.p, side > 0.0f ? s.ng : -s.ng);
     d = bs.wi;
     if (depth + 1u >= OT_RR_START_DEPTH) {
