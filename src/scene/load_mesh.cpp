@@ -1,50 +1,30 @@
-// Mesh loading through assimp. Gzipped files (.ply.gz) are inflated with zlib first and
-// read from memory; everything else is read from disk so that OBJ's MTL files and glTF's
-// buffers are found. The result is checked before use: index ranges, vertex counts.
+// load_mesh and its relatives: the checks before an import (the file, a gzip layer, a PLY
+// header that ends), the import in a child process (isolated_call.h) with a time and
+// address-space limit, and the Mesh sent back from it as bytes. The import itself, assimp's
+// scene made into a Mesh, is assimp_import.cpp; glTF materials are gltf_material.cpp.
 //
 // Debian's assimp aborts on some malformed files (assertions are on; see
 // tests/load_mesh_test.cpp), and a parser can loop. So load_mesh runs the import in a
 // forked child process with a time limit, which sends the mesh back through a pipe: a
 // crash or a hang there becomes an ordinary error naming the file.
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <fmt/format.h>
 #include <zlib.h>
-#include <assimp/DefaultLogger.hpp>
-#include <assimp/LogStream.hpp>
-
-#include <functional>
-
-#include <poll.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <array>
-#include <assimp/Importer.hpp>
-#include <cerrno>
-#include <chrono>
-#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <string_view>
 
 #include "core/error.h"
 #include "core/file.h"
-#include "core/sanitizer.h"
+#include "scene/assimp_import.h"
+#include "scene/isolated_call.h"
 #include "scene/mesh.h"
 
 namespace ot {
 namespace {
 
-// ValidateDataStructure checks what the reader produced (face indices in range, pointers
-// set) before the other steps use it; Debian's assimp does not do that unless asked.
-constexpr unsigned kImportFlags =
-    aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices;
 constexpr std::size_t kMaxInflated = std::size_t(4) << 30;
 
 std::string lower(std::string s) {
@@ -89,211 +69,6 @@ std::string inflate_gzip(const std::string& packed, const std::string& name) {
 
 namespace {
 
-vec3 color(const aiMaterial& m, const char* key, unsigned type, unsigned index, vec3 fallback) {
-  aiColor4D c;
-  if (m.Get(key, type, index, c) != AI_SUCCESS) return fallback;
-  return {c.r, c.g, c.b};
-}
-
-// `ply`: the file is PLY, which has no materials; assimp gives it an unnamed white one.
-MeshMaterial convert_material(const aiMaterial& m, unsigned index, bool ply) {
-  MeshMaterial out;
-  aiString name;
-  const bool named = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0;
-  out.name = named ? name.C_Str() : fmt::format("material{}", index);
-  // What assimp makes up for a file without materials (its grey differs by format: 0.6
-  // for OBJ, white for PLY): the scene format's default diffuse instead.
-  if (out.name == AI_DEFAULT_MATERIAL_NAME || (ply && !named)) return {out.name, vec3(0.8f), vec3(0.0f)};
-  out.diffuse = color(m, AI_MATKEY_BASE_COLOR, color(m, AI_MATKEY_COLOR_DIFFUSE, vec3(0.8f)));
-  out.emission = color(m, AI_MATKEY_COLOR_EMISSIVE, vec3(0.0f));
-  float strength = 1.0f;
-  if (m.Get(AI_MATKEY_EMISSIVE_INTENSITY, strength) == AI_SUCCESS && std::isfinite(strength)) out.emission *= strength;
-  if (!finite(out.diffuse)) out.diffuse = vec3(0.8f);
-  if (!finite(out.emission)) out.emission = vec3(0.0f);
-  return out;
-}
-
-// Triangles with the same three corners in the same cyclic order as an earlier one (a
-// reversed copy is a back face, not a repeat); faces of no area (coinciding or collinear
-// corners) are left to the degenerate-triangle count.
-std::size_t count_repeated_faces(const Mesh& mesh) {
-  using Key = std::array<std::uint32_t, 9>;
-  std::vector<Key> keys;
-  keys.reserve(mesh.faces.size());
-  for (const glm::uvec3& f : mesh.faces) {
-    std::array<std::array<std::uint32_t, 3>, 3> corner;
-    for (int k = 0; k < 3; ++k) {
-      for (int c = 0; c < 3; ++c) std::memcpy(&corner[k][c], &mesh.positions[f[k]][c], sizeof(float));
-    }
-    if (degenerate_triangle(mesh.positions[f[0]], mesh.positions[f[1]], mesh.positions[f[2]])) continue;
-    int first = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (corner[k] < corner[first]) first = k;
-    }
-    Key key;
-    for (int k = 0; k < 3; ++k) {
-      for (int c = 0; c < 3; ++c) key[3 * k + c] = corner[(first + k) % 3][c];
-    }
-    keys.push_back(key);
-  }
-  std::sort(keys.begin(), keys.end());
-  std::size_t repeated = 0;
-  for (std::size_t i = 1; i < keys.size(); ++i) repeated += keys[i] == keys[i - 1] ? 1 : 0;
-  return repeated;
-}
-
-bool is_ply(const std::string& file) {
-  const std::string f = lower(file);
-  return f.ends_with(".ply") || f.ends_with(".ply.gz");
-}
-
-// Whether a material has colour or emission textures, which octrace does not use.
-bool has_textures(const aiMaterial& m) {
-  return m.GetTextureCount(aiTextureType_BASE_COLOR) + m.GetTextureCount(aiTextureType_DIFFUSE) +
-             m.GetTextureCount(aiTextureType_EMISSIVE) + m.GetTextureCount(aiTextureType_EMISSION_COLOR) >
-         0;
-}
-
-Mesh convert(const aiScene& scene, const std::string& name) {
-  Mesh mesh;
-  std::size_t textured = 0;
-  const bool ply = is_ply(name);
-  for (unsigned i = 0; i < scene.mNumMaterials; ++i) {
-    if (!scene.mMaterials || !scene.mMaterials[i]) throw Error(name, "the importer returned a broken material");
-    mesh.materials.push_back(convert_material(*scene.mMaterials[i], i, ply));
-    textured += has_textures(*scene.mMaterials[i]) ? 1 : 0;
-  }
-  if (textured > 0) {
-    mesh.material_warnings.push_back(
-        fmt::format("{}: the textures of {} material(s) are not used (octrace has none): colour and emission come "
-                    "from the materials' factors",
-                    name, textured));
-  }
-  if (mesh.materials.empty()) mesh.materials.push_back({"default", vec3(0.8f), vec3(0.0f)});
-  bool all_normals = scene.mNumMeshes > 0;
-  std::size_t vertex_total = 0;
-  std::size_t face_total = 0;
-  if (scene.mNumMeshes > 0 && !scene.mMeshes) throw Error(name, "the importer returned a broken scene");
-  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
-    const aiMesh* m = scene.mMeshes[i];
-    // Debian's assimp does not validate its output unless asked to; never trust a pointer.
-    if (!m || (m->mNumVertices > 0 && !m->mVertices) || (m->mNumFaces > 0 && !m->mFaces))
-      throw Error(name, fmt::format("the importer returned a broken mesh {}", i));
-  }
-  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
-    all_normals = all_normals && scene.mMeshes[i]->HasNormals();
-    vertex_total += scene.mMeshes[i]->mNumVertices;
-    face_total += scene.mMeshes[i]->mNumFaces;
-  }
-  if (vertex_total >= 0xFFFFFFFFu || face_total >= 0xFFFFFFFFu)
-    throw Error(name, "more than 4 billion vertices or faces");
-  mesh.positions.reserve(vertex_total);
-  mesh.faces.reserve(face_total);
-  mesh.face_material.reserve(face_total);
-  if (all_normals) mesh.normals.reserve(vertex_total);
-  for (unsigned i = 0; i < scene.mNumMeshes; ++i) {
-    const aiMesh& m = *scene.mMeshes[i];
-    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
-    const std::uint32_t material = m.mMaterialIndex < mesh.materials.size() ? m.mMaterialIndex : 0u;
-    for (unsigned v = 0; v < m.mNumVertices; ++v) {
-      mesh.positions.emplace_back(m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z);
-      if (all_normals) mesh.normals.emplace_back(m.mNormals[v].x, m.mNormals[v].y, m.mNormals[v].z);
-    }
-    for (unsigned f = 0; f < m.mNumFaces; ++f) {
-      const aiFace& face = m.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      if (!face.mIndices) throw Error(name, fmt::format("face {} of mesh {} has no indices", f, i));
-      for (unsigned k = 0; k < 3; ++k) {
-        if (face.mIndices[k] >= m.mNumVertices) {
-          throw Error(name, fmt::format("face {} of mesh {} refers to vertex {} of {}", f, i, face.mIndices[k],
-                                        m.mNumVertices));
-        }
-      }
-      mesh.faces.emplace_back(base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]);
-      mesh.face_material.push_back(material);
-    }
-  }
-  if (mesh.faces.empty()) throw Error(name, "holds no triangles");
-  if (std::size_t repeated = count_repeated_faces(mesh); repeated > 0) {
-    warn(fmt::format("{}: {} triangles repeat an earlier triangle (same corners, same winding); they are kept", name,
-                     repeated));
-  }
-  return mesh;
-}
-
-// What assimp logs as warnings and errors while it imports one file. An import that
-// succeeds anyway (faces dropped, a missing MTL file, ...) gets a warning saying so. The
-// messages about the file's materials (a missing MTL file, an unknown material) are kept
-// apart: they matter only to a scene that uses the file's materials.
-struct ImporterMessages {
-  struct Kind {
-    std::size_t count = 0;
-    std::string first;
-  };
-  Kind geometry, materials;
-};
-
-bool about_materials(const std::string& message) { return lower(message).find("material") != std::string::npos; }
-
-class MessageStream : public Assimp::LogStream {
-public:
-  explicit MessageStream(ImporterMessages* out) : out_(out) {}
-  void write(const char* message) override {
-    // assimp logs this as an error for valid OBJ files whose faces come before any "o" or
-    // "g" line; it loses nothing.
-    if (std::strstr(message, "No object detected to attach a new mesh instance")) return;
-    std::string m = message;
-    ImporterMessages::Kind& kind = about_materials(m) ? out_->materials : out_->geometry;
-    if (kind.count++ > 0) return;
-    // "Warn,  T0: text" / "Error, T0: text"
-    if (auto colon = m.find(": "); colon != std::string::npos && colon < 16) m.erase(0, colon + 2);
-    std::replace(m.begin(), m.end(), '\n', ' ');
-    std::replace(m.begin(), m.end(), '\r', ' ');
-    while (!m.empty() && m.back() == ' ') m.pop_back();
-    if (m.size() > 200) m = m.substr(0, 197) + "...";
-    kind.first = m;
-  }
-
-private:
-  ImporterMessages* out_;
-};
-
-// Installs the collecting logger for one import. assimp's logger is global, which is fine
-// where imports run: in load_mesh's child process, or in a single-threaded caller.
-class ScopedImporterLog {
-public:
-  ScopedImporterLog() {
-    if (!Assimp::DefaultLogger::isNullLogger()) return;  // the caller's own logger: leave it
-    Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0);
-    Assimp::DefaultLogger::get()->attachStream(new MessageStream(&messages),
-                                               Assimp::Logger::Warn | Assimp::Logger::Err);
-    owned_ = true;
-  }
-  ~ScopedImporterLog() {
-    if (owned_) Assimp::DefaultLogger::kill();
-  }
-  ScopedImporterLog(const ScopedImporterLog&) = delete;
-  ScopedImporterLog& operator=(const ScopedImporterLog&) = delete;
-  ImporterMessages messages;
-
-private:
-  bool owned_ = false;
-};
-
-std::string importer_report(const std::string& name, const ImporterMessages::Kind& kind, const char* what) {
-  return fmt::format("{}: loaded, but the importer reported {} problem{}{}; the first: {}", name, kind.count,
-                     kind.count == 1 ? "" : "s", what, kind.first);
-}
-
-Mesh convert_and_report(const aiScene& scene, const std::string& name, const ImporterMessages& messages) {
-  Mesh mesh = convert(scene, name);
-  if (messages.geometry.count > 0) warn(importer_report(name, messages.geometry, ""));
-  if (messages.materials.count > 0)
-    mesh.material_warnings.push_back(importer_report(name, messages.materials, " with its materials"));
-  return mesh;
-}
-
 // Debian's assimp (5.2) loops forever on a PLY file whose header never ends, as in a file
 // cut off within its header. So a PLY file must show its end_header line (alone on its
 // line, as assimp reads it) within its first MiB before assimp gets it.
@@ -323,16 +98,7 @@ std::string read_head(const std::filesystem::path& file, std::size_t limit) {
   return head;
 }
 
-std::string importer_error(const Assimp::Importer& importer) {
-  std::string e = importer.GetErrorString();
-  while (!e.empty() && (e.back() == '\n' || e.back() == '\r' || e.back() == ' ')) e.pop_back();
-  std::replace(e.begin(), e.end(), '\n', ' ');
-  // What the validation step says of a file that holds nothing at all.
-  if (e.find("mNumMeshes is 0") != std::string::npos) return "holds no triangles (the importer found no mesh in it)";
-  return e.empty() ? "unreadable or unsupported file" : e;
-}
-
-// The child's answer: 'M' and a mesh, or 'E' and a message.
+// The child's answer: the mesh as bytes, every vector with its length first.
 class Writer {
 public:
   template <class T>
@@ -348,7 +114,8 @@ public:
     put<std::uint64_t>(s.size());
     bytes_ += s;
   }
-  const std::string& bytes() const { return bytes_; }
+  void put_bool(bool b) { put<std::uint8_t>(b ? 1 : 0); }
+  std::string take() { return std::move(bytes_); }
 
 private:
   std::string bytes_;
@@ -378,6 +145,21 @@ public:
     pos_ += n;
     return s;
   }
+  bool get_bool() {
+    auto b = get<std::uint8_t>();
+    if (b > 1) fail();
+    return b == 1;
+  }
+  // A count of at most `limit`.
+  std::uint64_t get_count(std::uint64_t limit) {
+    auto n = get<std::uint64_t>();
+    if (n > limit) fail();
+    return n;
+  }
+  void expect(bool ok) const {
+    if (!ok) fail();
+  }
+  bool at_end() const { return pos_ == bytes_.size(); }
 
 private:
   void take(void* out, std::size_t n) {
@@ -392,150 +174,144 @@ private:
   std::size_t pos_ = 0;
 };
 
-std::string serialize(const Mesh& m) {
+// Sanity limits on what the child may send.
+constexpr std::uint64_t kMaxMaterials = 1u << 20;
+constexpr std::uint64_t kMaxWarnings = 16;
+constexpr std::uint64_t kMaxImages = 1u << 16;
+
+void put_slot(Writer& w, const TextureSlot& s) {
+  w.put(s.image);
+  w.put(s.texcoord);
+  w.put(s.offset);
+  w.put(s.scale);
+  w.put(s.rotation);
+}
+
+TextureSlot get_slot(Reader& r, std::size_t images) {
+  TextureSlot s;
+  s.image = r.get<std::int32_t>();
+  s.texcoord = r.get<std::uint32_t>();
+  s.offset = r.get<glm::vec2>();
+  s.scale = r.get<glm::vec2>();
+  s.rotation = r.get<float>();
+  r.expect(s.image >= -1 && (s.image < 0 || static_cast<std::size_t>(s.image) < images) && s.texcoord <= 1);
+  return s;
+}
+
+void put_desc(Writer& w, const PbrDesc& d) {
+  w.put(d.base_color);
+  for (float f : {d.metallic, d.roughness, d.ior, d.transmission, d.clearcoat, d.clearcoat_roughness}) w.put(f);
+  w.put(d.emission);
+  w.put(d.normal_scale);
+  w.put(d.alpha_mode);
+  w.put(d.alpha_cutoff);
+  w.put_bool(d.double_sided);
+  for (const TextureSlot* s : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture,
+                               &d.emission_texture, &d.clearcoat_normal_texture})
+    put_slot(w, *s);
+}
+
+PbrDesc get_desc(Reader& r, std::size_t images) {
+  PbrDesc d;
+  d.base_color = r.get<glm::vec4>();
+  for (float* f : {&d.metallic, &d.roughness, &d.ior, &d.transmission, &d.clearcoat, &d.clearcoat_roughness})
+    *f = r.get<float>();
+  d.emission = r.get<vec3>();
+  d.normal_scale = r.get<float>();
+  d.alpha_mode = r.get<std::uint32_t>();
+  d.alpha_cutoff = r.get<float>();
+  d.double_sided = r.get_bool();
+  r.expect(d.alpha_mode <= OT_ALPHA_BLEND);
+  for (TextureSlot* s : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture, &d.emission_texture,
+                         &d.clearcoat_normal_texture})
+    *s = get_slot(r, images);
+  return d;
+}
+
+void put_image(Writer& w, const TextureImage& image) {
+  w.put_string(image.name);
+  w.put(image.width);
+  w.put(image.height);
+  w.put_bool(image.srgb);
+  w.put(image.wrap_s);
+  w.put(image.wrap_t);
+  w.put_vector(image.rgba);
+}
+
+TextureImage get_image(Reader& r) {
+  TextureImage image;
+  image.name = r.get_string();
+  image.width = r.get<int>();
+  image.height = r.get<int>();
+  image.srgb = r.get_bool();
+  image.wrap_s = r.get<std::uint32_t>();
+  image.wrap_t = r.get<std::uint32_t>();
+  r.expect(image.width > 0 && image.height > 0 && image.width <= kMaxTextureSize && image.height <= kMaxTextureSize);
+  r.expect(image.wrap_s <= OT_WRAP_MIRROR && image.wrap_t <= OT_WRAP_MIRROR);
+  image.rgba = r.get_vector<std::uint8_t>();
+  r.expect(image.rgba.size() == std::size_t(image.width) * std::size_t(image.height) * 4);
+  return image;
+}
+
+std::string serialize_mesh(const Mesh& m) {
   Writer w;
-  w.put('M');
   w.put_vector(m.positions);
   w.put_vector(m.normals);
+  for (const auto& t : m.texcoords) w.put_vector(t);
+  w.put_vector(m.tangents);
+  w.put_vector(m.colors);
   w.put_vector(m.faces);
   w.put_vector(m.face_material);
+  w.put<std::uint64_t>(m.images.size());
+  for (const TextureImage& image : m.images) put_image(w, image);
   w.put<std::uint64_t>(m.materials.size());
   for (const MeshMaterial& mm : m.materials) {
     w.put_string(mm.name);
     w.put(mm.diffuse);
     w.put(mm.emission);
+    w.put_bool(mm.pbr);
+    if (mm.pbr) put_desc(w, mm.desc);
   }
   w.put<std::uint64_t>(m.material_warnings.size());
   for (const std::string& warning : m.material_warnings) w.put_string(warning);
-  return w.bytes();
+  return w.take();
 }
 
-Mesh deserialize(const std::string& bytes, const std::string& name) {
+// Every per-vertex vector empty or one per position.
+void check_vertex_vectors(const Mesh& m, Reader& r) {
+  const std::size_t n = m.positions.size();
+  auto fits = [n](std::size_t size) { return size == 0 || size == n; };
+  r.expect(fits(m.normals.size()) && fits(m.texcoords[0].size()) && fits(m.texcoords[1].size()) &&
+           fits(m.tangents.size()) && fits(m.colors.size()));
+}
+
+Mesh deserialize_mesh(const std::string& bytes, const std::string& name) {
   Reader r(bytes, name);
-  char tag = r.get<char>();
-  if (tag == 'E') throw Error(r.get_string());
-  if (tag != 'M') throw Error(name, "the mesh importer process sent a malformed answer");
   Mesh m;
   m.positions = r.get_vector<vec3>();
   m.normals = r.get_vector<vec3>();
+  for (auto& t : m.texcoords) t = r.get_vector<glm::vec2>();
+  m.tangents = r.get_vector<glm::vec4>();
+  m.colors = r.get_vector<glm::vec4>();
+  check_vertex_vectors(m, r);
   m.faces = r.get_vector<glm::uvec3>();
   m.face_material = r.get_vector<std::uint32_t>();
-  auto materials = r.get<std::uint64_t>();
-  if (materials > 1u << 20) throw Error(name, "the mesh importer process sent a malformed answer");
+  const auto images = r.get_count(kMaxImages);
+  for (std::uint64_t i = 0; i < images; ++i) m.images.push_back(get_image(r));
+  const auto materials = r.get_count(kMaxMaterials);
   for (std::uint64_t i = 0; i < materials; ++i) {
     MeshMaterial mm;
     mm.name = r.get_string();
     mm.diffuse = r.get<vec3>();
     mm.emission = r.get<vec3>();
-    m.materials.push_back(mm);
+    mm.pbr = r.get_bool();
+    if (mm.pbr) mm.desc = get_desc(r, m.images.size());
+    m.materials.push_back(std::move(mm));
   }
-  auto warnings = r.get<std::uint64_t>();
-  if (warnings > 16) throw Error(name, "the mesh importer process sent a malformed answer");
+  const auto warnings = r.get_count(kMaxWarnings);
   for (std::uint64_t i = 0; i < warnings; ++i) m.material_warnings.push_back(r.get_string());
+  r.expect(r.at_end());
   return m;
-}
-
-void write_all(int fd, const std::string& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;
-    done += static_cast<std::size_t>(n);
-  }
-}
-
-// The importer believes the size fields of malformed files: a 1 KB GLB made it reserve
-// 2.2 GB and spend 13 s before it failed. So the child may grow its address space by a
-// budget that follows the file's size (2 GiB, plus 128 bytes per byte of file, 512 for
-// gzip), where an allocation beyond it fails (std::bad_alloc -> an error naming the file).
-void limit_address_space(std::uintmax_t file_bytes, bool gzipped) {
-  if (kAddressSanitizer) return;
-  std::ifstream statm("/proc/self/statm");
-  std::uintmax_t pages = 0;
-  if (!(statm >> pages)) return;
-  const std::uintmax_t per_byte = gzipped ? 512 : 128;
-  const std::uintmax_t now = pages * static_cast<std::uintmax_t>(::sysconf(_SC_PAGESIZE));
-  const std::uintmax_t budget =
-      (std::uintmax_t(2) << 30) + std::min<std::uintmax_t>(file_bytes, std::uintmax_t(1) << 40) * per_byte;
-  struct rlimit limit {};
-  limit.rlim_cur = limit.rlim_max = static_cast<rlim_t>(now + budget);
-  ::setrlimit(RLIMIT_AS, &limit);
-}
-
-// Runs `load` in a child process (after `child_setup`); returns its mesh or throws its
-// error, or an error of our own if it crashed or ran past the time limit.
-Mesh load_isolated(const std::string& name, double limit_seconds, const std::function<void()>& child_setup,
-                   const std::function<Mesh()>& load) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw Error(name, std::string("cannot create a pipe: ") + std::strerror(errno));
-  std::fflush(nullptr);
-  pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw Error(name, std::string("cannot start the mesh importer process: ") + std::strerror(errno));
-  }
-  if (pid == 0) {
-    ::close(fds[0]);
-    std::string answer;
-    std::string message;
-    try {
-      if (child_setup) child_setup();
-      answer = serialize(load());
-    } catch (const Error& e) {
-      message = e.what();
-    } catch (const std::bad_alloc&) {
-      message = name + ": out of memory while importing the mesh";
-    } catch (const std::exception& e) {
-      message = name + ": " + e.what();
-    }
-    if (!message.empty()) {
-      Writer w;
-      w.put('E');
-      w.put_string(message);
-      answer = w.bytes();
-    }
-    write_all(fds[1], answer);
-    ::_exit(0);
-  }
-  ::close(fds[1]);
-  std::string bytes;
-  char chunk[1 << 16];
-  auto start = std::chrono::steady_clock::now();
-  bool timed_out = false;
-  while (true) {
-    double left = limit_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (left <= 0.0) {
-      timed_out = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    int ready = ::poll(&p, 1, static_cast<int>(std::min(left, 1.0) * 1000.0) + 1);
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready <= 0) continue;
-    ssize_t n = ::read(fds[0], chunk, sizeof(chunk));
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    bytes.append(chunk, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
-  if (timed_out) ::kill(pid, SIGKILL);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (timed_out)
-    throw Error(name, fmt::format("the mesh importer (assimp) did not finish within {:.0f} s", limit_seconds));
-  if (WIFSIGNALED(status)) {
-    throw Error(name,
-                fmt::format("the mesh importer (assimp) crashed on this file ({}); the file is probably malformed",
-                            strsignal(WTERMSIG(status))));
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-    throw Error(name,
-                fmt::format("the mesh importer process failed on this file (exit status {})", WEXITSTATUS(status)));
-  }
-  return deserialize(bytes, name);
 }
 
 double time_limit(const std::filesystem::path& file) {
@@ -549,12 +325,7 @@ double time_limit(const std::filesystem::path& file) {
 Mesh load_mesh_from_memory(const std::string& bytes, const std::string& format_hint, const std::string& name) {
   if (bytes.empty()) throw Error(name, "file is empty");
   if (lower(format_hint) == "ply") check_ply_header(bytes, name);
-  ScopedImporterLog log;
-  Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, format_hint.c_str());
-  if (!scene) throw Error(name, importer_error(importer));
-  return convert_and_report(*scene, name, log.messages);
+  return import_mesh_memory(bytes, format_hint, name);
 }
 
 Mesh load_mesh(const std::filesystem::path& file) { return load_mesh(file, time_limit(file)); }
@@ -563,9 +334,16 @@ Mesh load_mesh(const std::filesystem::path& file, double time_limit_seconds) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   const bool gzipped = lower(file.extension().string()) == ".gz";
-  return load_isolated(
-      file.string(), time_limit_seconds, [&] { limit_address_space(ec ? 0 : size, gzipped); },
-      [&] { return load_mesh_in_process(file); });
+  // The importer believes the size fields of malformed files: a 1 KB GLB made it reserve
+  // 2.2 GB and spend 13 s before it failed. So the child may grow its address space by a
+  // budget that follows the file's size (2 GiB, plus 128 bytes per byte of file, 512 for
+  // gzip), where an allocation beyond it fails (std::bad_alloc -> an error naming the file).
+  IsolatedTask task{file.string(), "the mesh importer process", "the mesh importer (assimp)", "importing the mesh",
+                    time_limit_seconds};
+  std::string answer = run_isolated(
+      task, [&] { limit_address_space(ec ? 0 : size, gzipped ? 512 : 128); },
+      [&] { return serialize_mesh(load_mesh_in_process(file)); });
+  return deserialize_mesh(answer, task.name);
 }
 
 Mesh load_mesh_in_process(const std::filesystem::path& file) {
@@ -580,12 +358,7 @@ Mesh load_mesh_in_process(const std::filesystem::path& file) {
     return load_mesh_from_memory(inflate_gzip(read_file(file), name), inner.substr(1), name);
   }
   if (lower(file.extension().string()) == ".ply") check_ply_header(read_head(file, kPlyHeaderLimit), name);
-  ScopedImporterLog log;
-  Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(name, kImportFlags);
-  if (!scene) throw Error(name, importer_error(importer));
-  return convert_and_report(*scene, name, log.messages);
+  return import_mesh_file(file);
 }
 
 }  // namespace ot
