@@ -101,6 +101,40 @@ private:
   pid_t owner_ = ::getpid();
 };
 
+// A glTF material's factors are finite and its textures refer to images the mesh has.
+std::string check_pbr(const MeshMaterial& mm, std::size_t images) {
+  if (!mm.pbr) return "";
+  const PbrDesc& d = mm.desc;
+  for (float f : {d.base_color.x, d.base_color.y, d.base_color.z, d.base_color.w, d.metallic, d.roughness, d.ior,
+                  d.transmission, d.clearcoat, d.clearcoat_roughness, d.normal_scale, d.alpha_cutoff}) {
+    if (!std::isfinite(f)) return "PBR material with a non-finite factor";
+  }
+  if (!finite(d.emission)) return "PBR material with a non-finite emission";
+  if (d.alpha_mode > OT_ALPHA_BLEND) return fmt::format("PBR material with alpha mode {}", d.alpha_mode);
+  for (const TextureSlot* t : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture,
+                               &d.emission_texture, &d.clearcoat_normal_texture}) {
+    if (t->image < -1 || (t->image >= 0 && static_cast<std::size_t>(t->image) >= images))
+      return fmt::format("texture slot refers to image {} of {}", t->image, images);
+    if (t->texcoord > 1) return fmt::format("texture slot reads TEXCOORD_{}", t->texcoord);
+  }
+  return "";
+}
+
+// Vertex attributes empty or one per position; images of the size they say.
+std::string check_attributes_and_images(const Mesh& m) {
+  const std::size_t n = m.positions.size();
+  for (std::size_t size : {m.texcoords[0].size(), m.texcoords[1].size(), m.tangents.size(), m.colors.size()}) {
+    if (size != 0 && size != n) return fmt::format("a vertex attribute of {} values for {} positions", size, n);
+  }
+  for (const TextureImage& image : m.images) {
+    if (image.width <= 0 || image.height <= 0 || image.width > kMaxTextureSize || image.height > kMaxTextureSize)
+      return fmt::format("image {} of {}x{} texels", image.name, image.width, image.height);
+    if (image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
+      return fmt::format("image {} holds {} bytes", image.name, image.rgba.size());
+  }
+  return "";
+}
+
 // What every loaded mesh must satisfy before octrace uses it.
 std::string check_mesh(const Mesh& m) {
   if (m.materials.empty()) return "mesh without materials";
@@ -119,8 +153,9 @@ std::string check_mesh(const Mesh& m) {
   }
   for (const MeshMaterial& mm : m.materials) {
     if (!finite(mm.diffuse) || !finite(mm.emission)) return "material with a non-finite colour";
+    if (std::string v = check_pbr(mm, m.images.size()); !v.empty()) return v;
   }
-  return "";
+  return check_attributes_and_images(m);
 }
 
 // A scene holding the mesh as parse_scene makes a mesh object without a "material".

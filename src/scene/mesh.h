@@ -28,7 +28,11 @@ struct Mesh {
   // Vertex attributes, each empty or one per position: TEXCOORD_0 and TEXCOORD_1 (glTF's
   // convention, (0, 0) the image's top-left), tangents (xyz, w = +-1 the bitangent's sign:
   // b = cross(n, t) w; from the file, else generated where a material has a normal map),
-  // and COLOR_0 (linear RGBA).
+  // and COLOR_0 (linear RGBA; RGB colours get alpha 1). Filled for glTF files only. A
+  // vector is empty when no submesh has the attribute; when some do, the vertices of the
+  // others get defaults: uv (0, 0), colour (1, 1, 1, 1) (glTF's "no COLOR_0"), tangent
+  // (0, 0, 0, 0) (none: the shader makes one), which is also the tangent of a vertex whose
+  // generated tangent is degenerate.
   std::vector<glm::vec2> texcoords[2];
   std::vector<glm::vec4> tangents;
   std::vector<glm::vec4> colors;
