@@ -529,6 +529,17 @@ TEST(LoadMesh, BadTexturesAreOneLineErrorsNamingThem) {
   EXPECT_NE(msg.find("20000x20000"), std::string::npos) << msg;
 }
 
+// glTF URIs are percent-encoded: "my%20logo.png" is the file "my logo.png".
+TEST(LoadMesh, GltfTextureUrisArePercentDecoded) {
+  ScratchDir dir("percent");
+  std::ifstream in(test::asset("gltf/BoxTextured-glTF/CesiumLogoFlat.png"), std::ios::binary);
+  dir.write("my logo.png", std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  Mesh m = load_mesh(dir.write("percent.gltf", textured({{"uri", "my%20logo.png"}}).dump()));
+  const TextureImage& image = image_of(m, material_named(m, "glass").desc.base_color_texture);
+  EXPECT_EQ(image.width, 211);
+  EXPECT_NE(image.name.find("my logo.png"), std::string::npos) << image.name;
+}
+
 TEST(LoadMesh, ObjWithTextureStaysWithoutPbrAndWarns) {
   ScratchDir dir("obj-texture");
   dir.write("tex.mtl", "newmtl painted\nKd 0.5 0.25 0.125\nmap_Kd checker.png\n");

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <span>
@@ -74,6 +75,20 @@ void check_decoded_size(const TextureImage& image, const std::string& model, con
   }
 }
 
+std::string percent_decoded(const std::string& uri) {
+  auto hex = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) && hex(uri[i + 2])) {
+      out += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::int32_t GltfImages::index(const std::string& source, bool srgb, std::uint32_t wrap_s, std::uint32_t wrap_t) {
@@ -129,8 +144,12 @@ TextureImage GltfImages::load_embedded(const std::string& source) const {
 }
 
 TextureImage GltfImages::load_external(const std::string& source) const {
-  const std::filesystem::path file = std::filesystem::path(model_).parent_path() / source;
+  // A glTF URI is percent-encoded ("my%20texture.png"); the importer passes it on as written.
+  const std::filesystem::path folder = std::filesystem::path(model_).parent_path();
+  std::filesystem::path file = folder / percent_decoded(source);
   std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec) && std::filesystem::is_regular_file(folder / source, ec))
+    file = folder / source;
   if (!std::filesystem::is_regular_file(file, ec))
     throw Error(model_, fmt::format("texture {} not found", file.string()));
   try {
