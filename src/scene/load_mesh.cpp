@@ -115,6 +115,7 @@ public:
     bytes_ += s;
   }
   void put_bool(bool b) { put<std::uint8_t>(b ? 1 : 0); }
+  void reserve(std::size_t n) { bytes_.reserve(n); }
   std::string take() { return std::move(bytes_); }
 
 private:
@@ -253,8 +254,20 @@ TextureImage get_image(Reader& r) {
   return image;
 }
 
-std::string serialize_mesh(const Mesh& m) {
+// About the bytes of serialize_mesh's answer (a reservation, so that the images, the bulk
+// of a textured model, are not copied again while the answer grows).
+std::size_t answer_bytes(const Mesh& m) {
+  std::size_t n = 4096 + m.positions.size() * (2 * sizeof(vec3) + 2 * sizeof(glm::vec2) + 2 * sizeof(glm::vec4)) +
+                  m.faces.size() * (sizeof(glm::uvec3) + 4) + m.materials.size() * (sizeof(PbrDesc) + 256);
+  for (const TextureImage& image : m.images) n += image.rgba.size() + image.name.size() + 64;
+  return n;
+}
+
+// Takes the mesh apart as it goes: each image's texels are freed once written, so the
+// child holds its images about once, not twice.
+std::string serialize_mesh(Mesh&& m) {
   Writer w;
+  w.reserve(answer_bytes(m));
   w.put_vector(m.positions);
   w.put_vector(m.normals);
   for (const auto& t : m.texcoords) w.put_vector(t);
@@ -263,7 +276,10 @@ std::string serialize_mesh(const Mesh& m) {
   w.put_vector(m.faces);
   w.put_vector(m.face_material);
   w.put<std::uint64_t>(m.images.size());
-  for (const TextureImage& image : m.images) put_image(w, image);
+  for (TextureImage& image : m.images) {
+    put_image(w, image);
+    std::vector<std::uint8_t>().swap(image.rgba);
+  }
   w.put<std::uint64_t>(m.materials.size());
   for (const MeshMaterial& mm : m.materials) {
     w.put_string(mm.name);
@@ -314,6 +330,22 @@ Mesh deserialize_mesh(const std::string& bytes, const std::string& name) {
   return m;
 }
 
+bool is_gltf_text(const std::filesystem::path& file) { return lower(file.extension().string()) == ".gltf"; }
+
+// The bytes of the regular files in `file`'s folder other than itself (the first 10000).
+std::uintmax_t sibling_bytes(const std::filesystem::path& file) {
+  std::error_code ec;
+  std::filesystem::path folder = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  std::filesystem::directory_iterator it(folder, ec), end;
+  std::uintmax_t total = 0;
+  for (int seen = 0; !ec && it != end && seen < 10000; it.increment(ec), ++seen) {
+    if (!it->is_regular_file(ec) || it->path().filename() == file.filename()) continue;
+    const std::uintmax_t bytes = it->file_size(ec);
+    total += ec ? 0 : std::min<std::uintmax_t>(bytes, std::uintmax_t(1) << 36);
+  }
+  return total;
+}
+
 double time_limit(const std::filesystem::path& file) {
   std::error_code ec;
   auto size = std::filesystem::file_size(file, ec);
@@ -338,10 +370,12 @@ Mesh load_mesh(const std::filesystem::path& file, double time_limit_seconds) {
   // 2.2 GB and spend 13 s before it failed. So the child may grow its address space by a
   // budget that follows the file's size (2 GiB, plus 128 bytes per byte of file, 512 for
   // gzip), where an allocation beyond it fails (std::bad_alloc -> an error naming the file).
+  // A .gltf file's images are files beside it: those count as part of it.
+  const std::uintmax_t budgeted = (ec ? 0 : size) + (is_gltf_text(file) ? sibling_bytes(file) : 0);
   IsolatedTask task{file.string(), "the mesh importer process", "the mesh importer (assimp)", "importing the mesh",
                     time_limit_seconds};
   std::string answer = run_isolated(
-      task, [&] { limit_address_space(ec ? 0 : size, gzipped ? 512 : 128); },
+      task, [&] { limit_address_space(budgeted, gzipped ? 512 : 128); },
       [&] { return serialize_mesh(load_mesh_in_process(file)); });
   return deserialize_mesh(answer, task.name);
 }
