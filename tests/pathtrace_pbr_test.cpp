@@ -281,5 +281,27 @@ TEST(PathtracePbr, ThinLensKeepsTheFocalPlaneSharpAndBlursTheRest) {
   EXPECT_NEAR(total(out_of_focus), total(pinhole), 0.03 * total(pinhole));
 }
 
+// DamagedHelmet's emissive factor is (1, 1, 1): without its emissive texture the whole
+// helmet would glow white (what octrace once rendered). Lit by nothing else, only the
+// texture's lit parts may glow, in its colours; its base colour texture colours the rest.
+TEST(PathtracePbr, GltfHelmetGlowsOnlyWhereItsEmissiveTextureDoes) {
+  test::asset("gltf/DamagedHelmet.glb");
+  Scene s = test::scene_from_json(R"({
+    "camera": {"position": [0, 0, 3.2], "look_at": [0, 0, 0], "fov_y": 38},
+    "render": {"width": 48, "height": 48, "max_depth": 0},
+    "objects": [{"type": "mesh", "file": "../assets/models/gltf/DamagedHelmet.glb"}]})");
+  Image img = test::render(s, AccelKind::Octree, 4);
+  int glowing = 0, coloured = 0;
+  for (const vec3& p : img.pixels) {
+    const float hi = std::max(p.x, std::max(p.y, p.z)), lo = std::min(p.x, std::min(p.y, p.z));
+    glowing += hi > 0.02f ? 1 : 0;
+    coloured += hi > 0.05f && hi - lo > 0.3f * hi ? 1 : 0;
+  }
+  const int pixels = 48 * 48;
+  EXPECT_GT(glowing, pixels / 100) << "no emission at all";
+  EXPECT_LT(glowing, pixels / 4) << "the emissive factor without its texture";
+  EXPECT_GT(coloured, glowing / 4) << "the glow has the texture's colours";
+}
+
 }  // namespace
 }  // namespace ot
