@@ -68,9 +68,25 @@ void Renderer::camera_changed() {
 }
 
 void Renderer::materials_changed() {
-  gpu_scene_ = build_gpu_scene(scene_);
-  buffers_.upload_geometry(gpu_scene_);
+  if (update_gpu_materials(gpu_scene_, scene_)) {
+    buffers_.upload_materials_only(gpu_scene_);
+  } else {
+    gpu_scene_ = build_gpu_scene(scene_);
+    buffers_.upload_geometry(gpu_scene_);
+  }
   update_params();
+  reset();
+}
+
+void Renderer::set_environment(float intensity, float rotate_deg) {
+  if (!gpu_scene_.environment) return;
+  auto map = std::make_shared<EnvironmentMap>(*gpu_scene_.environment);
+  set_environment_light(map->params, intensity, rotate_deg);
+  scene_.environment.intensity = intensity;
+  scene_.environment.rotate_deg = rotate_deg;
+  scene_.environment.map = map;
+  gpu_scene_.environment = map;
+  buffers_.upload_environment(gpu_scene_);
   reset();
 }
 

@@ -49,6 +49,8 @@ public:
   // After changing scene.camera, scene.background or scene.materials.
   void camera_changed();
   void materials_changed();
+  // The environment's intensity and rotation (the map stays); nothing without one.
+  void set_environment(float intensity, float rotate_deg);
   // After scene.set_transform(object, ...): refresh that object and rebuild the accelerator.
   void object_moved(std::size_t object);
 

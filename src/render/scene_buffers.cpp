@@ -75,13 +75,26 @@ void SceneBuffers::upload_materials(const GpuScene& scene) {
     for (gpu::Buffer* b : {&pbr_materials_, &attributes_, &texels_, &texture_descs_, &ggx_energy_}) *b = gpu::Buffer();
   }
   if (!environment_) environment_map_ = gpu::Buffer();
-  if (environment_) {
-    const EnvironmentMap& env = *scene.environment;
-    std::vector<std::uint8_t> bytes(env.bytes());
-    std::memcpy(bytes.data(), &env.params, sizeof(env.params));
-    std::memcpy(bytes.data() + sizeof(env.params), env.data.data(), env.data.size() * sizeof(float));
-    environment_map_ = gpu::Buffer("environment", bytes, gl_);
-  }
+  upload_environment(scene);
+}
+
+void SceneBuffers::upload_materials_only(const GpuScene& scene) {
+  materials_ = gpu::Buffer("material", scene.materials, gl_);
+  lights_ = gpu::Buffer("light", scene.lights, gl_);
+  if (pbr_) pbr_materials_ = gpu::Buffer("PBR-material", scene.pbr, gl_);
+  if (scene.alpha != alpha_) programs_.clear();
+  alpha_ = scene.alpha;
+  gpu::check_gl("material upload");
+}
+
+void SceneBuffers::upload_environment(const GpuScene& scene) {
+  if (!scene.environment) return;
+  const EnvironmentMap& env = *scene.environment;
+  std::vector<std::uint8_t> bytes(env.bytes());
+  std::memcpy(bytes.data(), &env.params, sizeof(env.params));
+  std::memcpy(bytes.data() + sizeof(env.params), env.data.data(), env.data.size() * sizeof(float));
+  environment_map_ = gpu::Buffer("environment", bytes, gl_);
+  gpu::check_gl("environment upload");
 }
 
 // Views of the current buffers (octree nodes are 4 words, BVH nodes 8), and whether the

@@ -29,6 +29,9 @@ public:
       : gl_(gl), allow_texel_fetch_(allow_texel_fetch), allow_specialize_(allow_specialize) {}
 
   void upload_geometry(const GpuScene& scene);
+  // Only the materials, PBR materials and lights (after update_gpu_materials).
+  void upload_materials_only(const GpuScene& scene);
+  void upload_environment(const GpuScene& scene);  // only the environment map
   void upload_accel(const Accel& accel);
   void upload_params(const gpu::FrameParams& params);
   void bind() const;

@@ -75,14 +75,18 @@ EnvironmentMap build_environment(const Image& image, float intensity, float rota
   env.data.insert(env.data.end(), conditional.begin(), conditional.end());
   env.params.width = static_cast<uint32_t>(w);
   env.params.height = static_cast<uint32_t>(h);
-  env.params.intensity = intensity;
-  double a = double(rotate_deg) * std::numbers::pi / 180.0;
-  env.params.cos_rotation = static_cast<float>(std::cos(a));
-  env.params.sin_rotation = static_cast<float>(std::sin(a));
+  set_environment_light(env.params, intensity, rotate_deg);
   // The mean of luminance x sin(theta) over the texels normalises the density on (u, v).
   double mean = total / double(w * h);
   env.params.inv_integral = mean > 0.0 ? static_cast<float>(1.0 / mean) : 0.0f;
   return env;
+}
+
+void set_environment_light(gpu::EnvironmentParams& params, float intensity, float rotate_deg) {
+  params.intensity = intensity;
+  double a = double(rotate_deg) * std::numbers::pi / 180.0;
+  params.cos_rotation = static_cast<float>(std::cos(a));
+  params.sin_rotation = static_cast<float>(std::sin(a));
 }
 
 EnvironmentMap load_environment(const std::filesystem::path& file, float intensity, float rotate_deg,

@@ -29,6 +29,8 @@ inline constexpr std::size_t kDefaultEnvironmentBytes = std::size_t{1} << 30;
 // max_bytes; intensity must be finite and >= 0. Negative texels are taken as 0.
 EnvironmentMap build_environment(const Image& image, float intensity, float rotate_deg, const std::string& name,
                                  std::size_t max_bytes = kDefaultEnvironmentBytes);
+// Sets a built map's intensity and rotation (its distributions do not depend on them).
+void set_environment_light(gpu::EnvironmentParams& params, float intensity, float rotate_deg);
 // read_image, then build_environment; every error names the file.
 EnvironmentMap load_environment(const std::filesystem::path& file, float intensity = 1.0f, float rotate_deg = 0.0f,
                                 std::size_t max_bytes = kDefaultEnvironmentBytes);

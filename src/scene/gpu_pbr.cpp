@@ -115,15 +115,20 @@ void write_object_attributes(GpuScene& gpu, const Scene& scene, std::size_t obje
   if (o.kind == Object::Kind::Mesh) write_mesh_attributes(gpu, o, first);
 }
 
-void build_gpu_pbr(GpuScene& gpu, const Scene& scene, std::size_t max_texture_bytes) {
-  bool any = false;
-  for (const Material& m : scene.materials) any = any || m.type == MaterialType::Pbr;
-  if (!any) return;
+void convert_pbr_materials(GpuScene& gpu, const Scene& scene) {
   gpu.pbr.clear();
+  gpu.alpha = false;
   for (const Material& m : scene.materials) {
     gpu.pbr.push_back(m.type == MaterialType::Pbr ? convert_pbr(m.pbr, scene.images.size()) : gpu::PbrMaterial{});
     if (m.type == MaterialType::Pbr && m.pbr.alpha_mode != OT_ALPHA_OPAQUE) gpu.alpha = true;
   }
+}
+
+void build_gpu_pbr(GpuScene& gpu, const Scene& scene, std::size_t max_texture_bytes) {
+  bool any = false;
+  for (const Material& m : scene.materials) any = any || m.type == MaterialType::Pbr;
+  if (!any) return;
+  convert_pbr_materials(gpu, scene);
   gpu.attributes.assign(gpu.triangles.size(), gpu::TriangleAttributes{});
   for (std::size_t i = 0; i < scene.objects.size(); ++i) write_object_attributes(gpu, scene, i);
   gpu.textures = pack_textures(scene.images, max_texture_bytes);

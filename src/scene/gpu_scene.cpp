@@ -68,6 +68,14 @@ void build_lights(GpuScene& gpu) {
   gpu.light_power = static_cast<float>(total);
 }
 
+void convert_materials(GpuScene& gpu, const Scene& scene) {
+  gpu.materials.clear();
+  for (const Material& m : scene.materials) {
+    gpu.materials.push_back({m.albedo, static_cast<std::uint32_t>(m.type), m.emission, m.ior});
+  }
+  if (gpu.materials.empty()) gpu.materials.push_back({vec3(0.8f), OT_MAT_DIFFUSE, vec3(0.0f), 1.5f});
+}
+
 }  // namespace
 
 bool GpuScene::valid_prim(std::uint32_t prim) const {
@@ -99,12 +107,20 @@ Aabb GpuScene::prim_bounds(std::uint32_t prim) const {
   return b;
 }
 
+
+bool update_gpu_materials(GpuScene& gpu, const Scene& scene) {
+  bool pbr = false;
+  for (const Material& m : scene.materials) pbr = pbr || m.type == MaterialType::Pbr;
+  if (pbr != gpu.has_pbr()) return false;
+  convert_materials(gpu, scene);
+  if (pbr) convert_pbr_materials(gpu, scene);
+  build_lights(gpu);
+  return std::isfinite(gpu.light_power);
+}
+
 GpuScene build_gpu_scene(const Scene& scene, std::size_t max_texture_bytes) {
   GpuScene gpu;
-  for (const Material& m : scene.materials) {
-    gpu.materials.push_back({m.albedo, static_cast<std::uint32_t>(m.type), m.emission, m.ior});
-  }
-  if (gpu.materials.empty()) gpu.materials.push_back({vec3(0.8f), OT_MAT_DIFFUSE, vec3(0.0f), 1.5f});
+  convert_materials(gpu, scene);
   const auto& tris = scene.triangles();
   gpu.triangles.resize(tris.size());
   gpu.normals.resize(tris.size());

@@ -46,8 +46,14 @@ struct GpuScene {
 GpuScene build_gpu_scene(const Scene& scene, std::size_t max_texture_bytes = kDefaultTextureBytes);
 // The PBR arrays of a scene with PBR materials (gpu_pbr.cpp; build_gpu_scene calls it).
 void build_gpu_pbr(GpuScene& gpu, const Scene& scene, std::size_t max_texture_bytes);
+// The PbrMaterial array (and the alpha flag) from the scene's materials.
+void convert_pbr_materials(GpuScene& gpu, const Scene& scene);
 // Rewrites one object's vertex attributes (tangents follow its transform).
 void write_object_attributes(GpuScene& gpu, const Scene& scene, std::size_t object);
+// Rewrites the materials, the PBR materials and the light table after the scene's
+// materials changed (textures and vertex attributes stay); false, and nothing changed,
+// where that is not enough (a material became PBR or stopped being one): build anew.
+bool update_gpu_materials(GpuScene& gpu, const Scene& scene);
 // Rewrites one object's primitives after Scene::set_transform, and the light table.
 void update_gpu_object(GpuScene& gpu, const Scene& scene, std::size_t object);
 

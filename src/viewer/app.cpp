@@ -238,6 +238,7 @@ void ViewerApp::apply_changes() {
       if (is_light(scene_, scene_.materials, i)) lights_[i] = true;
     }
   }
+  if (c.environment) renderer_->set_environment(wanted_.env_intensity, wanted_.env_rotate_deg);
   if (c.camera) {
     scene_.camera = wanted_.camera;
     scene_.background = wanted_.background;

@@ -81,6 +81,7 @@ private:
   void handle_key(int key);
   void fly(double dt);
   Pick pick_at(vec2 position) const;
+  void focus_at(vec2 position);
   void select_at(vec2 position);
   void reset_view();
 

@@ -106,6 +106,20 @@ void ViewerApp::select_at(vec2 position) {
   }
 }
 
+// Click-to-focus (F): the thin lens's focal plane through the point under the cursor.
+void ViewerApp::focus_at(vec2 position) {
+  const Pick p = pick_at(position);
+  if (!p.hit()) {
+    log("nothing under the cursor to focus on");
+    return;
+  }
+  const Camera& cam = wanted_.camera;
+  const float distance = glm::dot(p.point - cam.position, glm::normalize(cam.look_at - cam.position));
+  if (!(distance > 0.0f)) return;
+  wanted_.camera.focus_distance = distance;
+  log(fmt::format("focus at {:.4g} on {}", distance, object_label(scene_, p.object)));
+}
+
 void ViewerApp::handle_button(const InputEvent& e) {
   const int button = e.button_or_key;
   if (e.action == GLFW_PRESS) {
@@ -187,6 +201,9 @@ void ViewerApp::handle_key(int key) {
       break;
     case GLFW_KEY_R:
       reset_requested_ = true;
+      break;
+    case GLFW_KEY_F:
+      focus_at(last_cursor_);
       break;
     case GLFW_KEY_F1:
       panel_ = !panel_;

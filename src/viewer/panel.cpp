@@ -120,6 +120,44 @@ void lights_section(ViewState& w, const Scene& scene, const PanelInfo& info, con
   if (!any) ImGui::TextUnformatted("no emissive object (light comes from the background)");
 }
 
+// A PBR material's factors (its textures are the file's); albedo, emission and ior follow
+// them for what reads only those (light power, the albedo AOV).
+void pbr_editor(Material& m) {
+  PbrDesc& d = m.pbr;
+  const ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
+  ImGui::ColorEdit4("base colour", &d.base_color.x, ImGuiColorEditFlags_Float);
+  ImGui::SliderFloat("metallic", &d.metallic, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("roughness", &d.roughness, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("ior", &d.ior, 1.0f, 3.0f, "%.3f", clamp);
+  ImGui::SliderFloat("transmission", &d.transmission, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("clearcoat", &d.clearcoat, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("clearcoat roughness", &d.clearcoat_roughness, 0.0f, 1.0f, "%.3f", clamp);
+  drag3("emission", d.emission, 0.05f, 0.0f, 1e6f);
+  int textures = 0;
+  for (const TextureSlot* t : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture,
+                               &d.emission_texture, &d.clearcoat_normal_texture})
+    textures += t->present() ? 1 : 0;
+  text("{} texture(s); the factors above multiply them", textures);
+  m.albedo = vec3(d.base_color);
+  m.emission = d.emission;
+  m.ior = d.ior;
+}
+
+// The environment light's intensity and rotation, and the thin lens.
+void environment_and_lens_section(ViewState& w, const Scene& scene) {
+  const ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
+  if (scene.environment.map) {
+    ImGui::SliderFloat("environment", &w.env_intensity, 0.0f, 100.0f, "%.3f", clamp | ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderFloat("rotation", &w.env_rotate_deg, -180.0f, 180.0f, "%.1f deg", clamp);
+  } else {
+    ImGui::TextUnformatted("no environment map (the scene file's \"environment\")");
+  }
+  ImGui::DragFloat("aperture radius", &w.camera.aperture_radius, 0.001f, 0.0f, 1e6f, "%.4f", clamp);
+  float focus = w.camera.focus();
+  if (ImGui::DragFloat("focus distance", &focus, 0.01f, 1e-4f, 1e9f, "%.4g", clamp)) w.camera.focus_distance = focus;
+  ImGui::TextUnformatted("F: focus on what is under the cursor");
+}
+
 void materials_section(ViewState& w) {
   const bool scroll = w.materials.size() > 6;
   const ImGuiTreeNodeFlags open = w.materials.size() <= 4 ? ImGuiTreeNodeFlags_DefaultOpen : 0;
@@ -129,7 +167,13 @@ void materials_section(ViewState& w) {
     ImGui::PushID(static_cast<int>(i));
     if (ImGui::TreeNodeEx("material", open, "%s", m.name.c_str())) {
       int type = static_cast<int>(m.type);
-      if (ImGui::Combo("type", &type, kMaterialTypeNames.names.data(), 3)) m.type = static_cast<MaterialType>(type);
+      if (ImGui::Combo("type", &type, kMaterialTypeNames.names.data(), 4)) m.type = static_cast<MaterialType>(type);
+      if (m.type == MaterialType::Pbr) {
+        pbr_editor(m);
+        ImGui::TreePop();
+        ImGui::PopID();
+        continue;
+      }
       ImGui::ColorEdit3("albedo", &m.albedo.x, ImGuiColorEditFlags_Float);
       drag3("emission", m.emission, 0.05f, 0.0f, 1e6f);
       ImGui::BeginDisabled(m.type != MaterialType::Glass);
@@ -183,6 +227,7 @@ void controls_section() {
       "drag selected  move it (Shift: rotate, Ctrl: scale)\n"
       "Home / V       reset the view\n"
       "R              reset samples\n"
+      "F              focus the lens on what is under the cursor\n"
       "P              save a PNG screenshot\n"
       "F1             hide or show this panel\n"
       "Esc            quit");
@@ -206,6 +251,7 @@ PanelActions draw_panel(ViewState& w, const Scene& scene, const PanelInfo& info,
   if (ImGui::CollapsingHeader("Selection", ImGuiTreeNodeFlags_DefaultOpen)) selection_section(w, scene, info);
   if (ImGui::CollapsingHeader("Lights")) lights_section(w, scene, info, lights, emissive_once);
   if (ImGui::CollapsingHeader("Materials")) materials_section(w);
+  if (ImGui::CollapsingHeader("Environment and lens")) environment_and_lens_section(w, scene);
   if (ImGui::CollapsingHeader("Accelerators")) {
     actions.accel_stats_open = true;
     accel_section(info, w);

@@ -6,6 +6,8 @@ ViewState initial_state(const Scene& scene, AccelKind accel) {
   ViewState s;
   s.camera = scene.camera;
   s.background = scene.background;
+  s.env_intensity = scene.environment.intensity;
+  s.env_rotate_deg = scene.environment.rotate_deg;
   s.materials = scene.materials;
   for (const Object& o : scene.objects) s.transforms.push_back(o.transform);
   s.accel = accel;
@@ -16,11 +18,23 @@ ViewState initial_state(const Scene& scene, AccelKind accel) {
 
 bool same_camera(const Camera& a, const Camera& b) {
   return a.position == b.position && a.look_at == b.look_at && a.up == b.up && a.fov_y == b.fov_y &&
-         a.near_clip == b.near_clip;
+         a.near_clip == b.near_clip && a.aperture_radius == b.aperture_radius && a.focus_distance == b.focus_distance;
 }
 
+namespace {
+
+bool same_pbr(const PbrDesc& a, const PbrDesc& b) {
+  return a.base_color == b.base_color && a.metallic == b.metallic && a.roughness == b.roughness && a.ior == b.ior &&
+         a.transmission == b.transmission && a.clearcoat == b.clearcoat &&
+         a.clearcoat_roughness == b.clearcoat_roughness && a.emission == b.emission && a.alpha_mode == b.alpha_mode &&
+         a.alpha_cutoff == b.alpha_cutoff && a.normal_scale == b.normal_scale;
+}
+
+}  // namespace
+
 bool same_material(const Material& a, const Material& b) {
-  return a.type == b.type && a.albedo == b.albedo && a.emission == b.emission && a.ior == b.ior;
+  return a.type == b.type && a.albedo == b.albedo && a.emission == b.emission && a.ior == b.ior &&
+         same_pbr(a.pbr, b.pbr);
 }
 
 bool same_transform(const Transform& a, const Transform& b) {
@@ -38,6 +52,7 @@ StateChange compare(const ViewState& shown, const ViewState& wanted) {
     if (i >= shown.transforms.size() || !same_transform(shown.transforms[i], wanted.transforms[i]))
       c.moved.push_back(i);
   }
+  c.environment = shown.env_intensity != wanted.env_intensity || shown.env_rotate_deg != wanted.env_rotate_deg;
   c.accel = shown.accel != wanted.accel;
   c.max_depth = shown.max_depth != wanted.max_depth;
   c.display = shown.tonemap != wanted.tonemap || shown.exposure != wanted.exposure || shown.selected != wanted.selected;

@@ -18,6 +18,8 @@ namespace ot::viewer {
 struct ViewState {
   Camera camera;
   vec3 background{0.0f};
+  float env_intensity = 1.0f;  // the environment light's (scenes with one)
+  float env_rotate_deg = 0.0f;
   std::vector<Material> materials;
   std::vector<Transform> transforms;  // one per object
   AccelKind accel = AccelKind::Octree;
@@ -34,6 +36,7 @@ ViewState initial_state(const Scene& scene, AccelKind accel);
 struct StateChange {
   bool camera = false;             // camera or background: Renderer::camera_changed
   bool materials = false;          // Renderer::materials_changed
+  bool environment = false;        // intensity or rotation: Renderer::set_environment
   bool accel = false;              // Renderer::set_accel
   bool max_depth = false;          // Renderer::set_max_depth
   std::vector<std::size_t> moved;  // objects with a new transform: Scene::set_transform + Renderer::object_moved
@@ -41,14 +44,14 @@ struct StateChange {
   bool target_spp = false;         // refine further, or stop sooner: the samples stay valid
 
   // Whether the samples so far no longer show the wanted state.
-  bool resets() const { return camera || materials || accel || max_depth || !moved.empty(); }
+  bool resets() const { return camera || materials || environment || accel || max_depth || !moved.empty(); }
   bool any() const { return resets() || display || target_spp; }
 };
 
 StateChange compare(const ViewState& shown, const ViewState& wanted);
 
 bool same_camera(const Camera& a, const Camera& b);
-bool same_material(const Material& a, const Material& b);
+bool same_material(const Material& a, const Material& b);  // PBR factors included (textures are fixed)
 bool same_transform(const Transform& a, const Transform& b);
 
 }  // namespace ot::viewer
