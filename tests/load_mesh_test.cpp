@@ -481,6 +481,29 @@ TEST(LoadMesh, GltfRgbVertexColorsHaveAlphaOne) {
   }
 }
 
+// TANGENT from the file: xyz as given (unit), w the bitangent's sign as given.
+TEST(LoadMesh, GltfFileTangentsKeepTheirSign) {
+  nlohmann::json doc = two_triangle_gltf();
+  std::string bin;
+  append<float>(bin, {1, 0, 0, 1, 0, 1, 0, -1, 1, 0, 0, -1});
+  doc["buffers"].push_back(
+      {{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}});
+  doc["bufferViews"].push_back({{"buffer", 1}, {"byteOffset", 0}, {"byteLength", bin.size()}});
+  doc["accessors"].push_back({{"bufferView", 5}, {"componentType", 5126}, {"count", 3}, {"type", "VEC4"}});
+  doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = 5;
+  ScratchDir dir("tangents");
+  Mesh m = load_mesh(dir.write("tangents.gltf", doc.dump()));
+  ASSERT_EQ(m.tangents.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const vec3 p = m.positions[i];
+    glm::vec4 want(0.0f);  // the z = 1 triangle has none
+    if (p == vec3(0, 0, 0)) want = {1, 0, 0, 1};
+    if (p == vec3(1, 0, 0)) want = {0, 1, 0, -1};
+    if (p == vec3(0, 1, 0)) want = {1, 0, 0, -1};
+    EXPECT_EQ(m.tangents[i], want) << i;
+  }
+}
+
 // The two-triangle file with a base-colour texture of image source `image`.
 nlohmann::json textured(const nlohmann::json& image) {
   nlohmann::json doc = two_triangle_gltf();
