@@ -241,7 +241,7 @@ TEST(PathtracePbr, AcceleratorsRenderTheSameTexturedScene) {
   EXPECT_EQ(none.pixels, octree.pixels);
   EXPECT_EQ(none.pixels, bvh.pixels);
   double sum = 0.0;
-  for (const vec3& p : none.pixels) sum += p.x + p.y + p.z;
+  for (const vec3& p : none.pixels) sum += static_cast<double>(p.x + p.y + p.z);
   EXPECT_GT(sum, 0.0);
   EXPECT_TRUE(std::isfinite(sum));
 }
@@ -266,7 +266,7 @@ int blurred_pixels(const Image& img) {
 
 double total(const Image& img) {
   double t = 0.0;
-  for (const vec3& p : img.pixels) t += p.x;
+  for (const vec3& p : img.pixels) t += static_cast<double>(p.x);
   return t;
 }
 

@@ -64,6 +64,13 @@ TEST(ViewerState, EveryPictureChangeResets) {
       {"emission", [](ViewState& v) { v.materials[2].emission = vec3(8.0f); }, &StateChange::materials},
       {"type", [](ViewState& v) { v.materials[0].type = MaterialType::Glass; }, &StateChange::materials},
       {"ior", [](ViewState& v) { v.materials[0].ior = 1.33f; }, &StateChange::materials},
+      {"aperture", [](ViewState& v) { v.camera.aperture_radius = 0.05f; }, &StateChange::camera},
+      {"focus distance", [](ViewState& v) { v.camera.focus_distance = 3.0f; }, &StateChange::camera},
+      {"PBR roughness", [](ViewState& v) { v.materials[0].pbr.roughness = 0.25f; }, &StateChange::materials},
+      {"PBR base colour", [](ViewState& v) { v.materials[0].pbr.base_color.w = 0.5f; }, &StateChange::materials},
+      {"PBR clearcoat", [](ViewState& v) { v.materials[0].pbr.clearcoat = 1.0f; }, &StateChange::materials},
+      {"environment intensity", [](ViewState& v) { v.env_intensity = 2.0f; }, &StateChange::environment},
+      {"environment rotation", [](ViewState& v) { v.env_rotate_deg = 45.0f; }, &StateChange::environment},
       {"accelerator", [](ViewState& v) { v.accel = AccelKind::None; }, &StateChange::accel},
       {"max depth", [](ViewState& v) { v.max_depth = 2; }, &StateChange::max_depth},
   };

@@ -85,10 +85,15 @@ Scene degenerate_soup_scene(int count, std::uint32_t seed) {
 }
 
 Scene single_mesh_scene(std::shared_ptr<Mesh> mesh, const std::string& name) {
-  mesh->materials.push_back({name, vec3(0.5f), vec3(0.0f)});
+  MeshMaterial material;
+  material.name = name;
+  material.diffuse = vec3(0.5f);
+  mesh->materials.push_back(material);
   mesh->face_material.assign(mesh->faces.size(), 0);
   Scene scene;
-  scene.materials.push_back({"m"});
+  Material m;
+  m.name = "m";
+  scene.materials.push_back(m);
   Object o;
   o.kind = Object::Kind::Mesh;
   o.mesh = std::move(mesh);
