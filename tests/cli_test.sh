@@ -34,6 +34,23 @@ expect_error "output folder missing" "folder does not exist" "$O" render "$S" --
 expect_error "unknown tone mapping" "unknown tone mapping" "$O" render "$S" --tonemap filmic "${small[@]}"
 expect_error "resume from a non-checkpoint" "not an octrace checkpoint" "$O" render "$S" --resume "$S" "${small[@]}"
 expect_error "stats of a missing scene" "cannot open scene file" "$O" stats "$T/none.json"
+# Textures and environment maps: missing, corrupt, oversized (one line, exit 1, naming the file).
+cam='"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]}'
+printf '{%s, "materials": {"m": {"type": "pbr", "base_color_texture": "gone.png"}}}\n' "$cam" > "$T/tex_missing.json"
+expect_error "missing texture" "gone.png: cannot read texture" "$O" render "$T/tex_missing.json" "${small[@]}"
+printf 'not an image' > "$T/corrupt.png"
+printf '{%s, "materials": {"m": {"type": "pbr", "emission_texture": "corrupt.png"}}}\n' "$cam" > "$T/tex_corrupt.json"
+expect_error "corrupt texture" "corrupt.png: cannot read texture" "$O" render "$T/tex_corrupt.json" "${small[@]}"
+printf 'P5\n20000 2\n255\n' > "$T/huge.pgm"
+head -c 40000 /dev/zero >> "$T/huge.pgm"
+printf '{%s, "materials": {"m": {"type": "pbr", "normal_texture": "huge.pgm"}}, "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.5, "material": "m"}]}\n' "$cam" > "$T/tex_huge.json"
+expect_error "oversized texture" "huge.pgm: texture is 20000x2, larger than 16384" "$O" render "$T/tex_huge.json" "${small[@]}"
+printf '{%s, "environment": {"file": "sky.exr"}}\n' "$cam" > "$T/env_missing.json"
+expect_error "missing environment map" "sky.exr: no such environment map file" "$O" render "$T/env_missing.json" "${small[@]}"
+printf '{%s, "environment": {"file": "corrupt.png"}}\n' "$cam" > "$T/env_corrupt.json"
+expect_error "corrupt environment map" "corrupt.png: cannot read image" "$O" render "$T/env_corrupt.json" "${small[@]}"
+printf '{%s, "environment": {"file": "corrupt.png", "intensity": "bright"}}\n' "$cam" > "$T/env_type.json"
+expect_error "environment field of the wrong type" "env_type.json:1: environment.intensity: expected a number" "$O" render "$T/env_type.json" "${small[@]}"
 expect_error "no OpenGL 4.3" "needs OpenGL 4.3" env MESA_GL_VERSION_OVERRIDE=3.3 "$O" render "$S" "${small[@]}"
 
 # Help and version.

@@ -162,10 +162,9 @@ const std::map<std::string, Member> kCpp = {
 };
 
 // One unsized array per struct type (named a_<struct>), all read so that every member is active.
-const char* kStructs[] = {"Triangle",          "TriangleNormals", "Sphere",     "Material",   "Light",
-                          "OctreeNode",        "BvhNode",         "RayQuery",   "HitRecord",  "FrameParams",
-                          "EnvironmentParams", "TextureDesc",     "TextureRef", "PbrMaterial",
-                          "TriangleAttributes"};
+const char* kStructs[] = {"Triangle",          "TriangleNormals", "Sphere",     "Material",    "Light",
+                          "OctreeNode",        "BvhNode",         "RayQuery",   "HitRecord",   "FrameParams",
+                          "EnvironmentParams", "TextureDesc",     "TextureRef", "PbrMaterial", "TriangleAttributes"};
 
 std::string probe_source() {
   std::string src = "#version 430\nlayout(local_size_x = 1) in;\n";
@@ -175,18 +174,18 @@ std::string probe_source() {
     src +=
         "layout(std430, binding = " + std::to_string(binding++) + ") buffer B" + s + " { " + s + " a_" + s + "[]; };\n";
   }
-  src += "layout(std430, binding = " + std::to_string(binding) + ") buffer Out { uint sink[]; };\nvoid main() { uint h = 0u;\n";
+  src += "layout(std430, binding = " + std::to_string(binding) +
+         ") buffer Out { uint sink[]; };\nvoid main() { uint h = 0u;\n";
   return src;
 }
 
 // A probe's read of one member (expression `object`.`member`) as a uint; vec3 (and vec2)
 // members need a component for float().
 std::string probe_read(const std::string& object, const std::string& member) {
-  static const std::set<std::string> vec3s = {"v0",           "e1",          "e2",        "center",  "albedo",
-                                              "emission",     "bmin",        "bmax",      "origin",  "dir",
-                                              "cam_position", "cam_forward", "cam_right", "cam_up",  "background",
-                                              "accel_min",    "accel_max",   "uv_offset", "uv_scale",
-                                              "uv_0",         "uv_1",        "uv_2",      "color_01", "color_2"};
+  static const std::set<std::string> vec3s = {
+      "v0",        "e1",        "e2",           "center",      "albedo",    "emission", "bmin",       "bmax",
+      "origin",    "dir",       "cam_position", "cam_forward", "cam_right", "cam_up",   "background", "accel_min",
+      "accel_max", "uv_offset", "uv_scale",     "uv_0",        "uv_1",      "uv_2",     "color_01",   "color_2"};
   const std::string leaf = member.substr(member.rfind('.') + 1);             // of a nested struct's member
   bool vector = vec3s.count(leaf) || member.find('[') != std::string::npos;  // arrays are of uvec4
   return "floatBitsToUint(float(" + object + "." + member + (vector ? ".x" : "") + "))";

@@ -72,10 +72,9 @@ TEST(PathtracePbr, LambertianSphereInAUniformEnvironmentShowsItsAlbedo) {
 
 TEST(PathtracePbr, WhiteMetalsKeepAllEnergyWithTheCompensation) {
   for (double roughness : {0.3, 0.7, 1.0}) {
-    Scene s = furnace(fmt::format("metal{}", roughness),
-                      fmt::format(R"({{"type": "pbr", "base_color": [1, 1, 1], "metallic": 1, "roughness": {}}})",
-                                  roughness),
-                      16);
+    Scene s = furnace(
+        fmt::format("metal{}", roughness),
+        fmt::format(R"({{"type": "pbr", "base_color": [1, 1, 1], "metallic": 1, "roughness": {}}})", roughness), 16);
     Image img = test::render(s, AccelKind::Octree, 64);
     expect_converges(region_stats(img, 13, 13, 19, 19), 1.0, 0.01, "white metal");
   }
@@ -142,7 +141,7 @@ TEST(PathtracePbr, ImportanceSamplingFindsAOneTexelSun) {
 // centre then reads that cell alone): top row red, green, blue, white; bottom row
 // (128, 128, 128), black, and two white cells of alpha 0.
 void write_texture(const std::filesystem::path& file) {
-  const std::uint8_t cells[8][4] = {{255, 0, 0, 255},     {0, 255, 0, 255}, {0, 0, 255, 255},     {255, 255, 255, 255},
+  const std::uint8_t cells[8][4] = {{255, 0, 0, 255},     {0, 255, 0, 255}, {0, 0, 255, 255},   {255, 255, 255, 255},
                                     {128, 128, 128, 255}, {0, 0, 0, 255},   {255, 255, 255, 0}, {255, 255, 255, 0}};
   std::uint8_t px[8 * 4 * 4];
   for (int y = 0; y < 4; ++y)
@@ -168,7 +167,8 @@ TEST(PathtracePbr, TexturedEmissionPutsKnownTexelsWhereTheyBelong) {
     float fy = 0.6f - 1.2f * (static_cast<float>(ty) + 0.5f) / 2.0f;
     // pinhole projection onto the 64 x 32 image, fov_y 30 at distance 5
     float half_h = 5.0f * std::tan(glm::radians(15.0f)), half_w = half_h * 2.0f;
-    int px = static_cast<int>((fx / half_w * 0.5f + 0.5f) * 64.0f), py = static_cast<int>((0.5f - fy / half_h * 0.5f) * 32.0f);
+    int px = static_cast<int>((fx / half_w * 0.5f + 0.5f) * 64.0f),
+        py = static_cast<int>((0.5f - fy / half_h * 0.5f) * 32.0f);
     return img.at(px, py);
   };
   EXPECT_NEAR(texel(0, 0).x, 2.0f, 1e-3f);
@@ -209,7 +209,8 @@ TEST(PathtracePbr, CutOutsPassCameraAndShadowRays) {
     EXPECT_NEAR(region_stats(test::render(open, k, 32), 0, 0, 16, 16).mean, lit, 1e-3 * lit) << accel_name(k);
   }
   // Opaque, the card hides the floor and the lamp (camera ray and shadow ray blocked).
-  Scene solid = card_scene("solid", R"({"type": "pbr", "base_color": [0, 0, 0, 1], "metallic": 0, "ior": 1, "alpha_mode": "mask"})");
+  Scene solid = card_scene(
+      "solid", R"({"type": "pbr", "base_color": [0, 0, 0, 1], "metallic": 0, "ior": 1, "alpha_mode": "mask"})");
   EXPECT_LT(region_stats(test::render(solid, AccelKind::Octree, 8), 0, 0, 16, 16).mean, 1e-6);
   // BLEND at alpha 0.5 lets half the light through on each pass: the floor behind a black
   // card shows a quarter (camera ray and shadow ray each pass half the time).

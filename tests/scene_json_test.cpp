@@ -315,7 +315,8 @@ TEST(SceneJson, PbrMaterialEnvironmentAndLens) {
     std::ofstream(dir / "s.json") << "{" << kCam << ", " << body << "}";
     return dir / "s.json";
   };
-  Scene s = load_scene(scene_with(R"("environment": {"file": "sky.pfm", "intensity": 0.5, "rotate_deg": 90, "visible": false},
+  Scene s =
+      load_scene(scene_with(R"("environment": {"file": "sky.pfm", "intensity": 0.5, "rotate_deg": 90, "visible": false},
     "materials": {"gold": {"type": "pbr", "base_color": [1, 0.8, 0.3, 0.9], "metallic": 1, "roughness": 0.25,
                            "ior": 1.45, "transmission": 0.1, "clearcoat": 0.5, "clearcoat_roughness": 0.2,
                            "emission": [1, 2, 3], "emission_strength": 2, "alpha_mode": "mask", "alpha_cutoff": 0.3,
@@ -346,9 +347,7 @@ TEST(SceneJson, PbrMaterialEnvironmentAndLens) {
   EXPECT_FLOAT_EQ(lens.camera.focus(), 2.0f);
   EXPECT_FLOAT_EQ(test::scene_from_json("{" + kCam + "}").camera.focus(), 1.0f);  // look_at's distance
 
-  auto error = [&](const std::string& body) {
-    return test::error_message([&] { load_scene(scene_with(body)); });
-  };
+  auto error = [&](const std::string& body) { return test::error_message([&] { load_scene(scene_with(body)); }); };
   const struct {
     std::string body, expected;
   } cases[] = {

@@ -107,7 +107,6 @@ Aabb GpuScene::prim_bounds(std::uint32_t prim) const {
   return b;
 }
 
-
 bool update_gpu_materials(GpuScene& gpu, const Scene& scene) {
   bool pbr = false;
   for (const Material& m : scene.materials) pbr = pbr || m.type == MaterialType::Pbr;

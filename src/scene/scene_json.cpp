@@ -52,7 +52,8 @@ void read_camera(const Reader& r, const json& j, Camera& cam) {
   if (const json* up = r.find(j, "up")) cam.up = r.vector(*up, "camera.up");
   if (const json* fov = r.find(j, "fov_y")) cam.fov_y = r.real(*fov, "camera.fov_y", 1e-3, 179.9);
   if (const json* nc = r.find(j, "near_clip")) cam.near_clip = r.real(*nc, "camera.near_clip", 0.0, 1e30);
-  if (const json* a = r.find(j, "aperture_radius")) cam.aperture_radius = r.real(*a, "camera.aperture_radius", 0.0, 1e30);
+  if (const json* a = r.find(j, "aperture_radius"))
+    cam.aperture_radius = r.real(*a, "camera.aperture_radius", 0.0, 1e30);
   if (const json* f = r.find(j, "focus_distance")) {
     cam.focus_distance = r.real(*f, "camera.focus_distance", 0.0, 1e30);
     if (cam.focus_distance <= 0.0f) r.fail("camera.focus_distance", "must be positive");
@@ -130,10 +131,14 @@ void read_pbr(const Reader& r, const json& j, const std::string& p, Material& m,
   d.emission = emission * strength;
   if (const json* a = r.find(j, "alpha_mode")) {
     const std::string& mode = r.text(*a, p + ".alpha_mode");
-    if (mode == "opaque") d.alpha_mode = OT_ALPHA_OPAQUE;
-    else if (mode == "mask") d.alpha_mode = OT_ALPHA_MASK;
-    else if (mode == "blend") d.alpha_mode = OT_ALPHA_BLEND;
-    else r.fail(p + ".alpha_mode", fmt::format("unknown alpha mode \"{}\" (expected opaque, mask or blend)", mode));
+    if (mode == "opaque")
+      d.alpha_mode = OT_ALPHA_OPAQUE;
+    else if (mode == "mask")
+      d.alpha_mode = OT_ALPHA_MASK;
+    else if (mode == "blend")
+      d.alpha_mode = OT_ALPHA_BLEND;
+    else
+      r.fail(p + ".alpha_mode", fmt::format("unknown alpha mode \"{}\" (expected opaque, mask or blend)", mode));
   }
   auto texture = [&](const char* key, bool srgb, TextureSlot& slot) {
     if (const json* t = r.find(j, key)) slot = read_texture_field(r, *t, p + "." + key, srgb, scene, cache);
@@ -233,7 +238,7 @@ std::shared_ptr<const Mesh> load_object_mesh(const std::filesystem::path& mesh_f
 struct MeshCache {
   struct Entry {
     std::shared_ptr<const Mesh> mesh;
-    bool warned = false;  // its material warnings were given
+    bool warned = false;           // its material warnings were given
     std::int32_t image_base = -1;  // where its images start in Scene::images, once appended
   };
   std::map<std::filesystem::path, Entry> meshes;
@@ -241,8 +246,8 @@ struct MeshCache {
 
 // A PBR material's texture slots, moved from the mesh's images to the scene's.
 void rebase_slots(PbrDesc& d, std::int32_t base) {
-  for (TextureSlot* t : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture,
-                         &d.emission_texture, &d.clearcoat_normal_texture}) {
+  for (TextureSlot* t : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture, &d.emission_texture,
+                         &d.clearcoat_normal_texture}) {
     if (t->present()) t->image += base;
   }
 }
@@ -347,7 +352,8 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file) {
     if (!j->is_object())
       r.fail("materials", fmt::format("expected an object of named materials, got {}", Reader::describe(*j)));
     ImageCache images;
-    for (const auto& [name, value] : j->items()) scene.materials.push_back(read_material(r, value, name, scene, images));
+    for (const auto& [name, value] : j->items())
+      scene.materials.push_back(read_material(r, value, name, scene, images));
   }
   const std::size_t named = scene.materials.size();
   if (const json* j = r.find(root, "objects")) {

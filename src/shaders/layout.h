@@ -31,7 +31,7 @@ using uint = std::uint32_t;
 #define OT_BINDING_RAYS 10
 #define OT_BINDING_HITS 11
 #define OT_BINDING_IDS 12
-#define OT_BINDING_AOV 17  // after the material bindings (13-16) below
+#define OT_BINDING_AOV 17         // after the material bindings (13-16) below
 #define OT_BINDING_ATTRIBUTES 18  // TriangleAttributes per triangle (scenes with PBR materials)
 #define OT_BINDING_PBR 19         // PbrMaterial per material (scenes with PBR materials)
 
@@ -161,10 +161,10 @@ struct FrameParams {
   float light_power;
   uint selected_object;
   uint flags;
-  uint accel_root_count;  // the octree's root list (accel.h): accel_root_list[0 .. count)
-  float aperture_radius;  // thin lens (camera.glsl); 0: a pinhole
-  float focus_distance;   // along the view axis
-  float pixel_spread;     // the angle one pixel subtends at the image centre (ray cones)
+  uint accel_root_count;                        // the octree's root list (accel.h): accel_root_list[0 .. count)
+  float aperture_radius;                        // thin lens (camera.glsl); 0: a pinhole
+  float focus_distance;                         // along the view axis
+  float pixel_spread;                           // the angle one pixel subtends at the image centre (ray cones)
   uvec4 accel_root_list[OT_ROOT_LIST_MAX / 4];  // primitive ids, four to an element
 };
 
