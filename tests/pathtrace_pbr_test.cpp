@@ -9,11 +9,13 @@
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 
 #include "gpu_fixture.h"
 #include "image/image.h"
+#include "render/render_job.h"
 #include "support/test_scenes.h"
 
 namespace ot {
@@ -150,27 +152,30 @@ void write_texture(const std::filesystem::path& file) {
   ASSERT_TRUE(stbi_write_png(file.c_str(), 8, 4, 4, px, 8 * 4));
 }
 
+// A quad filling the middle of a 64 x 32 view (fov_y 30 from distance 5) with `material`,
+// its image upright: top-left at origin + edge_v.
+constexpr const char* kScreenScene = R"({{
+    "camera": {{"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 30}},
+    "render": {{"width": 64, "height": 32, "max_depth": 0}},
+    "materials": {{"screen": {0}}},
+    "objects": [{{"type": "quad", "origin": [-1.2, -0.6, 0], "edge_u": [2.4, 0, 0], "edge_v": [0, 1.2, 0], "material": "screen"}}]}})";
+
+// The pixel of that view holding the centre of the texture's cell (tx, ty) of 4 x 2.
+glm::ivec2 cell_pixel(int tx, int ty) {
+  const float fx = -1.2f + 2.4f * (static_cast<float>(tx) + 0.5f) / 4.0f;
+  const float fy = 0.6f - 1.2f * (static_cast<float>(ty) + 0.5f) / 2.0f;
+  const float half_h = 5.0f * std::tan(glm::radians(15.0f)), half_w = half_h * 2.0f;
+  return {static_cast<int>((fx / half_w * 0.5f + 0.5f) * 64.0f), static_cast<int>((0.5f - fy / half_h * 0.5f) * 32.0f)};
+}
+
 TEST(PathtracePbr, TexturedEmissionPutsKnownTexelsWhereTheyBelong) {
-  // An emitting quad filling the view, its image upright: top-left at origin + edge_v.
   auto d = temp_dir("texquad");
   write_texture(d / "t.png");
-  Scene s = scene_in(d, R"({
-    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 30},
-    "render": {"width": 64, "height": 32, "max_depth": 0},
-    "materials": {"screen": {"type": "pbr", "base_color": [0, 0, 0], "emission": [1, 1, 1],
-                             "emission_strength": 2, "emission_texture": "t.png"}},
-    "objects": [{"type": "quad", "origin": [-1.2, -0.6, 0], "edge_u": [2.4, 0, 0], "edge_v": [0, 1.2, 0], "material": "screen"}]})");
+  Scene s = scene_in(
+      d, fmt::format(fmt::runtime(kScreenScene), R"({"type": "pbr", "base_color": [0, 0, 0], "emission": [1, 1, 1],
+                                                     "emission_strength": 2, "emission_texture": "t.png"})"));
   Image img = test::render(s, AccelKind::Bvh, 4);
-  // The quad spans the middle of the frame; sample near each texel's centre.
-  auto texel = [&](int tx, int ty) {
-    float fx = -1.2f + 2.4f * (static_cast<float>(tx) + 0.5f) / 4.0f;
-    float fy = 0.6f - 1.2f * (static_cast<float>(ty) + 0.5f) / 2.0f;
-    // pinhole projection onto the 64 x 32 image, fov_y 30 at distance 5
-    float half_h = 5.0f * std::tan(glm::radians(15.0f)), half_w = half_h * 2.0f;
-    int px = static_cast<int>((fx / half_w * 0.5f + 0.5f) * 64.0f),
-        py = static_cast<int>((0.5f - fy / half_h * 0.5f) * 32.0f);
-    return img.at(px, py);
-  };
+  auto texel = [&](int tx, int ty) { return img.at(cell_pixel(tx, ty).x, cell_pixel(tx, ty).y); };
   EXPECT_NEAR(texel(0, 0).x, 2.0f, 1e-3f);
   EXPECT_NEAR(texel(0, 0).y, 0.0f, 1e-3f);
   EXPECT_NEAR(texel(1, 0).y, 2.0f, 1e-3f);
@@ -179,6 +184,26 @@ TEST(PathtracePbr, TexturedEmissionPutsKnownTexelsWhereTheyBelong) {
   // sRGB 128 decodes to 0.2158 before filtering.
   EXPECT_NEAR(texel(0, 1).x, 2.0f * 0.21586f, 2e-3f);
   EXPECT_NEAR(texel(1, 1).x, 0.0f, 1e-3f);
+}
+
+TEST(PathtracePbr, AlbedoAovIsTheTexturedBaseColour) {
+  auto d = temp_dir("aovquad");
+  write_texture(d / "t.png");
+  scene_in(d, fmt::format(fmt::runtime(kScreenScene),
+                          R"({"type": "pbr", "base_color": [1, 1, 0.5], "base_color_texture": "t.png"})"));
+  RenderJob job;
+  job.scene = d / "scene.json";
+  job.out = d / "out.exr";
+  job.spp = 1;
+  job.aovs = {Aov::Albedo};
+  std::atomic<bool> never{false};
+  run_render_job(job, never, nullptr);
+  const Image albedo = read_exr(job.out, "albedo", "RGB");
+  auto at = [&](int tx, int ty) { return albedo.at(cell_pixel(tx, ty).x, cell_pixel(tx, ty).y); };
+  EXPECT_NEAR(at(0, 0).x, 1.0f, 1e-3f);  // red x the factor
+  EXPECT_NEAR(at(0, 0).y, 0.0f, 1e-3f);
+  EXPECT_NEAR(at(2, 0).z, 0.5f, 1e-3f);  // blue x 0.5
+  EXPECT_NEAR(at(0, 1).x, 0.21586f, 2e-3f);
 }
 
 // A floor lit by a quad lamp above, with a cut-out card between them, seen from above.

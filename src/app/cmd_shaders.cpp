@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 #include "app/commands.h"
 #include "core/error.h"
@@ -64,6 +65,7 @@ void for_each_variant(Each each) {
       gpu::Defines defines = accel_defines;
       defines.insert(defines.end(), material_defines.begin(), material_defines.end());
       each(fmt::format("pathtrace_{}_{}.comp", accel, material), "pathtrace.comp", defines);
+      if (std::string_view(material) == "pbr") each(fmt::format("aov_{}_pbr.comp", accel), "aov.comp", defines);
     }
   }
   // The viewer's display pass: one variant per stage.

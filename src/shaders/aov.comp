@@ -4,7 +4,8 @@
 // the albedo of the material hit, its shading normal (world space, towards the camera) and
 // its depth (distance along the view axis). Rays that escape add 0 to albedo and normal;
 // depth is the mean over the rays that hit (0 where none did). Three vec4 per pixel:
-// (albedo, 0), (normal, 0), (depth, share of rays that hit, 0, 0).
+// (albedo, 0), (normal, 0), (depth, share of rays that hit, 0, 0). A PBR material's
+// albedo is its textured base colour, its normal the normal-mapped one (OT_PBR).
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -19,6 +20,16 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "accel.glsl"
 #include "camera.glsl"
 #include "surface.glsl"
+#ifdef OT_PBR
+#include "bsdf.glsl"
+#include "microfacet.glsl"
+#include "pbr_buffers.glsl"
+#include "pbr.glsl"
+#include "texture_buffers.glsl"
+#include "texture.glsl"
+#include "pbr_material.glsl"
+#include "attributes.glsl"
+#endif
 
 layout(std430, binding = OT_BINDING_AOV) writeonly buffer AovBuffer { vec4 aov[]; };
 
@@ -42,6 +53,18 @@ void main() {
       Hit hit = trace_closest(o, d, 0.0f, OT_INF);
       if (hit.prim == OT_NO_PRIM) continue;
       Surface s = surface_at(hit, o, d);
+#ifdef OT_PBR
+      if (materials[s.material].type == OT_MAT_PBR) {
+        HitAttributes a = hit_attributes(hit, s.n_out);
+        float lod = cone_lod(params.pixel_spread * hit.t, dot(s.ng, d), a.uv_density);
+        PbrSurface ps = pbr_surface(pbr_materials[s.material], a.uv, a.color, s.ns, a.tangent, lod);
+        albedo += ps.params.base_color;
+        normal += ps.normal;
+        depth += dot(s.p - params.cam_position, axis);
+        hits += 1u;
+        continue;
+      }
+#endif
       albedo += materials[s.material].albedo;
       normal += s.ns;
       depth += dot(s.p - params.cam_position, axis);
