@@ -32,6 +32,7 @@ add_executable(octrace_cpu_tests
   ray_work_test.cpp
   image_test.cpp
   checkpoint_test.cpp
+  adaptive_test.cpp
   shader_source_test.cpp
   microfacet_test.cpp
   pbr_test.cpp
@@ -128,6 +129,7 @@ if(OCTRACE_BUILD_VIEWER)
     viewer_edit_test.cpp
     viewer_budget_test.cpp
     viewer_tonemap_test.cpp
+    viewer_spp_view_test.cpp
   )
   target_link_libraries(octrace_viewer_tests PRIVATE octrace_viewer octrace_test_support GTest::gtest_main)
   gtest_discover_tests(octrace_viewer_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

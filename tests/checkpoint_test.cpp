@@ -1,6 +1,7 @@
 // checkpoint.cpp: round trip, damage detection, merging by sample weight, merged
 // checkpoints that keep their sample ranges, shards of one sequence joining, overlaps
-// refused, version-01 and -02 files, and the scene hash.
+// refused, version-01, -02 and -03 files, adaptive sampling's state (kept, checked, and
+// refused by merge), and the scene hash.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -170,6 +171,70 @@ TEST(Checkpoint, ReadsVersionTwoMergesAsOpenRanges) {
   again.ranges[0].sampler = 1u;
   EXPECT_THROW(merge_checkpoints({back, again}, {"old", "again"}), Error);
   EXPECT_NO_THROW(merge_checkpoints({back, sample(8, 1, 0.5f)}, {"old", "sobol"}));
+}
+
+// Version 03: the header's word 4 is the range count, four words per range follow.
+TEST(Checkpoint, ReadsVersionThree) {
+  Checkpoint c = sample(7, 6, 0.5f, 4);
+  Checkpoint back = read_checkpoint(legacy_file("OTCKPT03", c, 1u, {7u, 0u, 4u, 6u}));
+  EXPECT_EQ(back.ranges, c.ranges);
+  EXPECT_EQ(back.accum, c.accum);
+  EXPECT_FALSE(back.adaptive());
+}
+
+Checkpoint adaptive_sample() {
+  Checkpoint c = sample(2, 40, 0.5f);
+  c.noise_threshold = 0.02f;
+  c.min_spp = 16;
+  c.half.assign(12, vec4(0.3f, 0.1f, 0.2f, 20.0f));
+  c.converged = {1, 0, 0, 1, 1, 1, 0, 0, 0, 0, 1, 1};
+  return c;
+}
+
+TEST(Checkpoint, AdaptiveStateRoundTripsAndIsChecked) {
+  const Checkpoint c = adaptive_sample();
+  const auto file = temp("octrace-adaptive.ckpt");
+  write_checkpoint(file, c);
+  Checkpoint back = read_checkpoint(file);
+  EXPECT_TRUE(back.adaptive());
+  EXPECT_EQ(back.noise_threshold, 0.02f);
+  EXPECT_EQ(back.min_spp, 16u);
+  EXPECT_EQ(back.half, c.half);
+  EXPECT_EQ(back.converged, c.converged);
+  EXPECT_EQ(back.accum, c.accum);
+  // Not adaptive: no buffers written, none read.
+  write_checkpoint(file, sample(2, 40, 0.5f));
+  EXPECT_EQ(std::filesystem::file_size(file) + 12 * (sizeof(vec4) + 1), [&] {
+    write_checkpoint(temp("octrace-adaptive2.ckpt"), c);
+    return std::filesystem::file_size(temp("octrace-adaptive2.ckpt"));
+  }());
+  Checkpoint missing = c;
+  missing.half.clear();
+  EXPECT_THROW(write_checkpoint(file, missing), Error);
+  Checkpoint flag = c;
+  flag.converged[3] = 2;
+  write_checkpoint(file, flag);
+  try {
+    read_checkpoint(file);
+    ADD_FAILURE() << "read a flag of 2";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("impossible converged flags"), std::string::npos) << e.what();
+  }
+  Checkpoint no_minimum = c;
+  no_minimum.min_spp = 0;
+  write_checkpoint(file, no_minimum);
+  EXPECT_THROW(read_checkpoint(file), Error);
+}
+
+TEST(Checkpoint, MergeRefusesAdaptiveRenders) {
+  try {
+    merge_checkpoints({sample(1, 4, 0.5f), adaptive_sample()}, {"plain", "adaptive"});
+    ADD_FAILURE() << "merged an adaptive render";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("adaptive: was rendered with adaptive sampling (noise threshold 0.02)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Checkpoint, SceneHashCoversTheMeshes) {

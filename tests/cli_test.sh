@@ -2,7 +2,8 @@
 # octrace's command line end to end: bad input gets one line "octrace: error: ..." and
 # exit 1; renders write what was asked, the same picture with every accelerator; stats
 # says what the tree is; Ctrl-C and SIGTERM keep the image and a checkpoint, exit 130, and
-# the checkpoint resumes; merge combines seeds.
+# the checkpoint resumes; merge combines seeds; adaptive sampling's flags, statistics,
+# resume and merge.
 # Run by CTest with OCTRACE (the binary) and ROOT (the source tree) set.
 set -u
 O=$OCTRACE
@@ -185,6 +186,38 @@ printf '{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]}, "render": {"wi
 expect_error "a window wider than a window can be" "render.width x render.height: a window of 32768x32768" "$O" view "$T/wide.json"
 "$O" render "$S" --seed 3 --width 16 --height 16 --spp 1 -q --out "$T/m3.pfm" || fail "small render"
 expect_error "merge of different sizes" "is 16x16" "$O" merge "$T/m1.pfm.ckpt" "$T/m3.pfm.ckpt" --out "$T/x.png"
+
+# Adaptive sampling: bad flags and fields get one line; a render reports its samples, resumes
+# bit for bit, and merge refuses it, saying why.
+expect_error "a negative noise threshold" "--noise-threshold: noise threshold -0.1 is not a number of 0 (off) or more" "$O" render "$S" --noise-threshold -0.1 --out "$T/x.png" "${small[@]}"
+expect_error "a NaN noise threshold" "--noise-threshold: noise threshold nan" "$O" render "$S" --noise-threshold nan --out "$T/x.png" "${small[@]}"
+expect_error "a minimum above spp" "--min-spp: minimum of 3 spp is more than the render's 2 spp" "$O" render "$S" --noise-threshold 0.1 --min-spp 3 --out "$T/x.png" "${small[@]}"
+expect_error "a negative minimum" "--min-spp: minimum spp -4 is negative" "$O" render "$S" --noise-threshold 0.1 --min-spp -4 --out "$T/x.png" "${small[@]}"
+expect_error "a minimum without a threshold" "--min-spp: applies to adaptive sampling only" "$O" render "$S" --min-spp 2 --out "$T/x.png" "${small[@]}"
+expect_error "an unknown dispatch" "--adaptive-dispatch: unknown dispatch \"rows\"" "$O" render "$S" --adaptive-dispatch rows --out "$T/x.png" "${small[@]}"
+printf '{"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]},\n "render": {"spp": 8, "noise_threshold": 0.1, "min_spp": 9}}\n' > "$T/ad.json"
+expect_error "a scene's minimum above its spp" "ad.json: render.min_spp: minimum of 9 spp is more than the render's 8 spp" "$O" render "$T/ad.json" --out "$T/x.png" -q
+printf '{"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]},\n "render": {"noise_threshold": -1}}\n' > "$T/ad2.json"
+expect_error "a scene's negative threshold" "ad2.json:2: render.noise_threshold: -1 is out of range" "$O" render "$T/ad2.json" --out "$T/x.png" -q
+ad=(--width 32 --height 24 --spp 40 --noise-threshold 0.05 --min-spp 8)
+"$O" render "$S" "${ad[@]}" --out "$T/ad.pfm" --stats "$T/ad.stats" 2> "$T/ad.log" || fail "adaptive render"
+grep -q "40 spp at most, .* on average, .*% of pixels converged" "$T/ad.log" || fail "adaptive summary line: $(cat "$T/ad.log")"
+python3 - "$T/ad.stats" <<'PY' || fail "adaptive statistics"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert 8 * 32 * 24 <= j["samples_total"] < 40 * 32 * 24, j["samples_total"]
+assert 0 < j["pixels_converged"] <= 32 * 24, j["pixels_converged"]
+assert j["min_spp"] == 8 and abs(j["noise_threshold"] - 0.05) < 1e-9
+PY
+"$O" render "$S" "${ad[@]}" --spp 20 --out "$T/ad20.pfm" -q || fail "adaptive part render"
+"$O" render "$S" "${ad[@]}" --resume "$T/ad20.pfm.ckpt" --out "$T/adr.pfm" -q || fail "adaptive resume"
+cmp -s "$T/ad.pfm" "$T/adr.pfm" || fail "a resumed adaptive render differs from the uninterrupted one"
+expect_error "resuming with another threshold" "was rendered with noise threshold 0.05, not 0.1" \
+  "$O" render "$S" --width 32 --height 24 --spp 40 --noise-threshold 0.1 --min-spp 8 --resume "$T/ad20.pfm.ckpt" --out "$T/x.pfm" -q
+expect_error "merging an adaptive render" "ad.pfm.ckpt: was rendered with adaptive sampling (noise threshold 0.05)" \
+  "$O" merge "$T/ad.pfm.ckpt" --out "$T/x.png"
+"$O" render "$S" --noise-threshold 0 --out "$T/off.pfm" "${small[@]}" && "$O" render "$S" --out "$T/plain.pfm" "${small[@]}" \
+  && cmp -s "$T/off.pfm" "$T/plain.pfm" || fail "--noise-threshold 0 is not the plain render"
 
 if [ $failures -gt 0 ]; then
   echo "$failures check(s) failed"

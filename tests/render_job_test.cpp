@@ -4,9 +4,13 @@
 // the single render of all of them, renders with different seeds merge into the image of
 // all their samples, AOV layers hold a known plane's albedo, normal and depth, the
 // statistics file holds every field, and outputs that cannot be written or that clash are
-// refused before rendering.
+// refused before rendering. Adaptive sampling: deterministic, resumed bit for bit, the same
+// under either dispatch, a flat image stops at the minimum, the noise at a light's edge
+// takes more samples than a flat background, unstopped pixels hold exactly the samples of
+// a render without it, and merge refuses adaptive checkpoints.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -291,6 +295,162 @@ TEST(RenderJob, BadInputIsAnError) {
   huge.width = huge.height = 30000;
   EXPECT_NE(job_error(huge).find("cornell-bunny.json: render.width x render.height"), std::string::npos)
       << job_error(huge);
+}
+
+RenderJob adaptive_job(const std::string& out, int spp, float threshold, int min_spp) {
+  RenderJob job = small_job(out, spp);
+  job.noise_threshold = threshold;
+  job.min_spp = min_spp;
+  return job;
+}
+
+TEST(RenderJob, AdaptiveIsDeterministicAndTheSameUnderEitherDispatch) {
+  std::atomic<bool> never{false};
+  RenderReport a = run_render_job(adaptive_job("ad-a.pfm", 64, 0.05f, 16), never, nullptr);
+  run_render_job(adaptive_job("ad-b.pfm", 64, 0.05f, 16), never, nullptr);
+  RenderJob mask = adaptive_job("ad-mask.pfm", 64, 0.05f, 16);
+  mask.adaptive_dispatch = AdaptiveDispatch::Mask;
+  run_render_job(mask, never, nullptr);
+  const Checkpoint ca = read_checkpoint(temp("ad-a.pfm.ckpt"));
+  EXPECT_TRUE(ca.adaptive());
+  EXPECT_EQ(ca.min_spp, 16u);
+  EXPECT_GT(a.pixels_converged, 0u);  // the threshold stops some pixels early, not all
+  EXPECT_LT(a.samples_total, 64u * 40u * 30u);
+  EXPECT_GT(a.samples_total, 16u * 40u * 30u);
+  for (const char* other : {"ad-b.pfm.ckpt", "ad-mask.pfm.ckpt"}) {
+    const Checkpoint c = read_checkpoint(temp(other));
+    EXPECT_EQ(c.accum, ca.accum) << other;
+    EXPECT_EQ(c.half, ca.half) << other;
+    EXPECT_EQ(c.converged, ca.converged) << other;
+    EXPECT_EQ(c.rays, ca.rays) << other;
+  }
+}
+
+TEST(RenderJob, AdaptiveResumesBitForBit) {
+  std::atomic<bool> never{false};
+  run_render_job(adaptive_job("ad-whole.pfm", 56, 0.05f, 16), never, nullptr);
+  // Stopped before the first test, and between two tests (after 16 and 32).
+  for (int at : {9, 24}) {
+    std::atomic<bool> stop{false};
+    const std::string part = "ad-part" + std::to_string(at) + ".pfm";
+    run_render_job(adaptive_job(part, 56, 0.05f, 16), stop,
+                   [&](int done, int, double, std::uint64_t) { stop = done >= at; });
+    EXPECT_EQ(read_checkpoint(temp(part + ".ckpt")).spp, static_cast<std::uint32_t>(at));
+    RenderJob resume = adaptive_job("ad-resumed.pfm", 56, 0.05f, 16);
+    resume.resume = temp(part + ".ckpt");
+    run_render_job(resume, never, nullptr);
+    const Checkpoint a = read_checkpoint(temp("ad-whole.pfm.ckpt")), b = read_checkpoint(temp("ad-resumed.pfm.ckpt"));
+    EXPECT_EQ(a.accum, b.accum) << at;
+    EXPECT_EQ(a.half, b.half) << at;
+    EXPECT_EQ(a.converged, b.converged) << at;
+    EXPECT_EQ(a.rays, b.rays) << at;
+    EXPECT_EQ(read_pfm(temp("ad-whole.pfm")).pixels, read_pfm(temp("ad-resumed.pfm")).pixels) << at;
+  }
+  // Resumed with other settings: refused, saying which.
+  RenderJob other = adaptive_job("ad-x.pfm", 56, 0.1f, 16);
+  other.resume = temp("ad-part24.pfm.ckpt");
+  EXPECT_NE(job_error(other).find("noise threshold 0.05, not 0.1"), std::string::npos) << job_error(other);
+  RenderJob plain = small_job("ad-y.pfm", 56);
+  plain.resume = temp("ad-part24.pfm.ckpt");
+  EXPECT_NE(job_error(plain).find("noise threshold 0.05, not 0"), std::string::npos) << job_error(plain);
+}
+
+// A constant background gives every sample the same value: every pixel converges at the
+// first test, and the render stops there.
+TEST(RenderJob, AFlatImageStopsAtTheMinimum) {
+  const std::filesystem::path scene = temp("ad-flat.json");
+  std::ofstream(scene) << R"({"camera": {"position": [0, 0, 2], "look_at": [0, 0, 0]},
+    "background": [0.5, 0.25, 1], "objects": []})";
+  std::atomic<bool> never{false};
+  RenderJob job = adaptive_job("ad-flat.pfm", 200, 0.01f, 24);
+  job.scene = scene;
+  job.stats = temp("ad-flat.json.stats");
+  RenderReport r = run_render_job(job, never, nullptr);
+  EXPECT_FALSE(r.interrupted);
+  EXPECT_EQ(r.spp, 24);
+  EXPECT_EQ(r.samples_total, 24u * 40u * 30u);
+  EXPECT_EQ(r.pixels_converged, 40u * 30u);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(job.stats));
+  EXPECT_EQ(j["samples_total"], 24 * 40 * 30);
+  EXPECT_EQ(j["pixels_converged"], 40 * 30);
+  EXPECT_EQ(j["min_spp"], 24);
+  // The default minimum is Cycles': 16 / 0.01^0.3, rounded up.
+  job.min_spp.reset();
+  EXPECT_EQ(run_render_job(job, never, nullptr).samples_total, 64u * 40u * 30u);
+}
+
+// A bright sphere before a black background: pixels its edge crosses are noisy and take
+// more samples; the background far from it converges at the minimum.
+TEST(RenderJob, TheNoisyEdgeOfALightTakesMoreSamplesThanTheFlatBackground) {
+  const std::filesystem::path scene = temp("ad-light.json");
+  std::ofstream(scene) << R"({"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov_y": 40},
+    "materials": {"lamp": {"albedo": [0, 0, 0], "emission": [20, 20, 20]}},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.5, "material": "lamp"}]})";
+  std::atomic<bool> never{false};
+  RenderJob job = adaptive_job("ad-light.pfm", 128, 0.01f, 16);
+  job.scene = scene;
+  job.width = job.height = 32;
+  run_render_job(job, never, nullptr);
+  const Checkpoint c = read_checkpoint(temp("ad-light.pfm.ckpt"));
+  float border = 0.0f, most = 0.0f;
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 32; ++x) {
+      const float n = c.accum[static_cast<std::size_t>(y * 32 + x)].w;
+      most = std::max(most, n);
+      if (x < 4 || y < 4 || x >= 28 || y >= 28) border = std::max(border, n);
+    }
+  }
+  EXPECT_EQ(border, 16.0f);  // far from the sphere: black, every sample alike
+  EXPECT_GT(most, 64.0f);    // its edge is far from converged at the minimum
+}
+
+// Pixels an adaptive render never stopped hold exactly the sums of a render without it;
+// before the first test an adaptive render's image is the plain one; threshold 0 is off.
+TEST(RenderJob, AdaptivePixelsThatNeverStoppedMatchThePlainRender) {
+  std::atomic<bool> never{false};
+  run_render_job(small_job("ad-plain.pfm", 40), never, nullptr);
+  run_render_job(adaptive_job("ad-fine.pfm", 40, 0.0005f, 8), never, nullptr);
+  run_render_job(adaptive_job("ad-late.pfm", 40, 0.05f, 40), never, nullptr);
+  RenderJob off = small_job("ad-off.pfm", 40);
+  off.noise_threshold = 0.0f;
+  run_render_job(off, never, nullptr);
+  const Checkpoint plain = read_checkpoint(temp("ad-plain.pfm.ckpt")), fine = read_checkpoint(temp("ad-fine.pfm.ckpt"));
+  std::size_t full = 0;
+  for (std::size_t i = 0; i < plain.accum.size(); ++i) {
+    if (fine.accum[i].w != 40.0f) continue;
+    ++full;
+    ASSERT_EQ(fine.accum[i], plain.accum[i]) << i;
+  }
+  EXPECT_GT(full, plain.accum.size() / 2);
+  EXPECT_EQ(read_checkpoint(temp("ad-late.pfm.ckpt")).accum, plain.accum);
+  const Checkpoint o = read_checkpoint(temp("ad-off.pfm.ckpt"));
+  EXPECT_FALSE(o.adaptive());
+  EXPECT_EQ(o.accum, plain.accum);
+  EXPECT_EQ(read_pfm(temp("ad-off.pfm")).pixels, read_pfm(temp("ad-plain.pfm")).pixels);
+}
+
+TEST(RenderJob, MergeRefusesAdaptiveCheckpoints) {
+  std::atomic<bool> never{false};
+  run_render_job(adaptive_job("ad-m1.pfm", 16, 0.05f, 8), never, nullptr);
+  run_render_job(small_job("ad-m2.pfm", 4, 3), never, nullptr);
+  try {
+    merge_checkpoints({read_checkpoint(temp("ad-m2.pfm.ckpt")), read_checkpoint(temp("ad-m1.pfm.ckpt"))}, {"m2", "m1"});
+    ADD_FAILURE() << "merged an adaptive checkpoint";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("m1: was rendered with adaptive sampling (noise threshold 0.05)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RenderJob, BadAdaptiveSettingsAreErrors) {
+  EXPECT_NE(job_error(adaptive_job("x.png", 8, -1.0f, 0)).find("--noise-threshold"), std::string::npos);
+  EXPECT_NE(job_error(adaptive_job("x.png", 8, std::nanf(""), 0)).find("--noise-threshold"), std::string::npos);
+  EXPECT_NE(
+      job_error(adaptive_job("x.png", 8, 0.1f, 9)).find("--min-spp: minimum of 9 spp is more than the render's 8"),
+      std::string::npos);
+  EXPECT_NE(job_error(adaptive_job("x.png", 8, 0.0f, 4)).find("--min-spp: applies to adaptive sampling only"),
+            std::string::npos);
 }
 
 }  // namespace

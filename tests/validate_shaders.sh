@@ -11,7 +11,7 @@ while read -r file; do
   "$GLSLANG" -S "${file##*.}" "$file" > "$dir/log" 2>&1 || { echo "glslangValidator rejected $(basename "$file"):"; cat "$dir/log"; exit 1; }
   count=$((count + 1))
 done < "$dir/list"
-[ "$count" -eq 31 ] || { echo "expected 31 program variants, got $count"; exit 1; }
+[ "$count" -eq 32 ] || { echo "expected 32 program variants, got $count"; exit 1; }
 # Shared files that no product program includes yet, through the check shaders of
 # tests/shaders (their #include lines resolved by glslangValidator itself, OpenGL rules).
 here=$(cd "$(dirname "$0")" && pwd)

@@ -61,6 +61,7 @@ std::vector<Entry> read_folder(const fs::path& dir) {
 // Why merge would refuse `c` beside `first` ("" = it would not).
 std::string mismatch(const Checkpoint& c, const Entry& first) {
   const Checkpoint& f = first.ckpt;
+  if (c.adaptive()) return fmt::format("adaptive sampling (noise threshold {})", c.noise_threshold);
   if (c.width != f.width || c.height != f.height)
     return fmt::format("is {}x{}, {} is {}x{}", c.width, c.height, first.name, f.width, f.height);
   if (c.scene_hash != f.scene_hash) return fmt::format("another scene than {}", first.name);

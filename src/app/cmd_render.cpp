@@ -16,13 +16,25 @@ namespace {
 
 struct RenderFlags {
   RenderJob job;
-  std::string accel = "octree", tonemap = "clamp", sampler = "sobol";
+  std::string accel = "octree", tonemap = "clamp", sampler = "sobol", dispatch = "list";
+  float noise_threshold = 0.0f;
+  int min_spp = 0;
+  CLI::Option *noise_flag = nullptr, *min_spp_flag = nullptr;
   std::vector<std::string> aovs;
   int spp = 0, width = 0, height = 0, max_depth = -1;
   long long seed = -1;
   bool quiet = false;
   AccelFlags accel_flags;
 };
+
+// " at most, 41.3 on average, 93% of pixels converged" after "N spp", or "" without adaptive sampling.
+std::string adaptive_summary(const RenderReport& r) {
+  const double pixels = static_cast<double>(r.width) * static_cast<double>(r.height);
+  if (r.noise_threshold <= 0.0f || pixels <= 0.0) return {};
+  return fmt::format(" at most, {:.1f} on average, {:.0f}% of pixels converged",
+                     static_cast<double>(r.samples_total) / pixels,
+                     100.0 * static_cast<double>(r.pixels_converged) / pixels);
+}
 
 }  // namespace
 
@@ -41,6 +53,13 @@ std::function<int()> add_render_command(CLI::App& c) {
   c.add_option("--first-sample", f->job.first_sample,
                "First sample index of each pixel (shards of one render: disjoint ranges merge exactly)")
       ->check(CLI::Range(0ll, 4294967295ll));
+  f->noise_flag = c.add_option("--noise-threshold", f->noise_threshold,
+                               "Adaptive sampling: pixels whose noise estimate falls below this stop (0: off)");
+  f->min_spp_flag = c.add_option("--min-spp", f->min_spp,
+                                 "Adaptive sampling: samples before the first test (default from the threshold)");
+  c.add_option("--adaptive-dispatch", f->dispatch,
+               "Adaptive sampling's passes: list (the active pixels, compacted) or mask (tiles, idle lanes)")
+      ->capture_default_str();
   c.add_option("--accel", f->accel, "Accelerator: none, octree or bvh")->capture_default_str();
   c.add_option("--tile", f->job.tile, "Tile edge in pixels (one dispatch per tile)")
       ->check(CLI::Range(8, 16384))
@@ -67,6 +86,9 @@ std::function<int()> add_render_command(CLI::App& c) {
       job.aovs.push_back(aov);
     }
     job.accel_params = f->accel_flags.params();
+    if (f->noise_flag->count() > 0) job.noise_threshold = f->noise_threshold;
+    if (f->min_spp_flag->count() > 0) job.min_spp = f->min_spp;
+    job.adaptive_dispatch = parse_adaptive_dispatch(f->dispatch);
     if (f->spp > 0) job.spp = f->spp;
     if (f->width > 0) job.width = f->width;
     if (f->height > 0) job.height = f->height;
@@ -82,10 +104,10 @@ std::function<int()> add_render_command(CLI::App& c) {
       return 130;
     }
     if (!f->quiet) {
-      std::fprintf(stderr, "%s: %d spp in %s, %srays/s (%s, %s)%s\n", job.out.c_str(), report.spp,
-                   format_duration(report.seconds).c_str(), format_rate(report.rays_per_second()).c_str(),
-                   std::string(accel_name(report.accel.kind)).c_str(), report.renderer.c_str(),
-                   report.interrupted ? "; interrupted, checkpoint written" : "");
+      std::fprintf(stderr, "%s: %d spp%s in %s, %srays/s (%s, %s)%s\n", job.out.c_str(), report.spp,
+                   adaptive_summary(report).c_str(), format_duration(report.seconds).c_str(),
+                   format_rate(report.rays_per_second()).c_str(), std::string(accel_name(report.accel.kind)).c_str(),
+                   report.renderer.c_str(), report.interrupted ? "; interrupted, checkpoint written" : "");
     }
     return report.interrupted ? 130 : 0;
   };

@@ -52,8 +52,9 @@ void for_each_variant(Each each) {
   // The path tracer with the independent sampler (the other variants use Sobol's).
   each("pathtrace_octree_texel_independent.comp", "pathtrace.comp",
        {{"OT_ACCEL_OCTREE", "1"}, {"OT_OCTREE_STACK", "17"}, {"OT_TEXEL_FETCH", "1"}, {"OT_SAMPLER_INDEPENDENT", "1"}});
-  // The viewer's display pass: one variant per stage.
-  for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) each(stage, stage, {});
+  // Adaptive sampling's pass and the viewer's display pass: one variant per stage.
+  for (const char* stage : {"adaptive.comp", "display_resolve.comp", "display.vert", "display.frag"})
+    each(stage, stage, {});
 }
 
 // The driver compiles and links every variant (the display pass's two stages together).

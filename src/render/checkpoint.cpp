@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <set>
@@ -16,9 +17,14 @@
 namespace ot {
 namespace {
 
-// Version 03 follows the header with four words per sample range; 02 with seed_count - 1
-// more seeds; 01 (one seed) has none. All three are read, 03 is written.
-constexpr char kMagic[8] = {'O', 'T', 'C', 'K', 'P', 'T', '0', '3'};
+// Version 04 follows the header with four words per sample range, then four words of
+// adaptive sampling (the threshold's bits, the minimum spp, 0, 0), the accumulation and,
+// where the threshold is above 0, the even samples' sums (a vec4 per pixel) and the
+// converged flags (a byte per pixel). 03 has neither the adaptive words nor the buffers; 02
+// follows the header with seed_count - 1 more seeds; 01 (one seed) has none. All four are
+// read, 04 is written.
+constexpr char kMagic[8] = {'O', 'T', 'C', 'K', 'P', 'T', '0', '4'};
+constexpr char kMagicThree[8] = {'O', 'T', 'C', 'K', 'P', 'T', '0', '3'};
 constexpr char kMagicTwo[8] = {'O', 'T', 'C', 'K', 'P', 'T', '0', '2'};
 constexpr char kMagicOne[8] = {'O', 'T', 'C', 'K', 'P', 'T', '0', '1'};
 constexpr std::uint32_t kMaxRanges = 1u << 20;
@@ -27,7 +33,7 @@ constexpr std::uint32_t kLegacySampler = static_cast<std::uint32_t>(SamplerKind:
 struct Header {
   char magic[8];
   std::uint32_t width, height, spp, max_depth;
-  std::uint32_t word4, word5;  // 03: range count, 0; 02: the first seed, the seed count; 01: the seed
+  std::uint32_t word4, word5;  // 04, 03: range count, 0; 02: the first seed, the seed count; 01: the seed
   std::uint64_t scene_hash, rays, rays_hit, bad_samples;
   double seconds;
 };
@@ -104,8 +110,49 @@ Image Checkpoint::image() const {
   return img;
 }
 
+namespace {
+
+// The bytes after the header, in file order (the checksum covers the header and them).
+struct Body {
+  std::vector<std::uint32_t> words;  // the ranges (or seeds), then 04's adaptive words
+  std::vector<vec4> accum, half;
+  std::vector<std::uint8_t> converged;
+
+  template <class F>
+  void each(F f) {
+    f(words.data(), words.size() * sizeof(std::uint32_t));
+    f(accum.data(), accum.size() * sizeof(vec4));
+    f(half.data(), half.size() * sizeof(vec4));
+    f(converged.data(), converged.size());
+  }
+  std::uint64_t checksum(const Header& h) {
+    std::uint64_t sum = fnv1a(&h, sizeof(h));
+    each([&sum](const void* p, std::size_t n) { sum = fnv1a(p, n, sum); });
+    return sum;
+  }
+};
+
+constexpr std::size_t kAdaptiveWords = 4;
+
+std::uint32_t float_bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof(u));
+  return u;
+}
+
+float bits_float(std::uint32_t u) {
+  float f;
+  std::memcpy(&f, &u, sizeof(f));
+  return f;
+}
+
+}  // namespace
+
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   if (c.ranges.empty() || c.ranges.size() > kMaxRanges) throw Error(file.string(), "checkpoint without samples");
+  const std::size_t pixels = c.accum.size();
+  if (c.adaptive() && (c.half.size() != pixels || c.converged.size() != pixels))
+    throw Error(file.string(), "adaptive checkpoint without its buffers");
   Header h{};
   std::memcpy(h.magic, kMagic, sizeof(kMagic));
   h.width = c.width;
@@ -118,48 +165,88 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   h.rays_hit = c.rays_hit;
   h.bad_samples = c.bad_samples;
   h.seconds = c.seconds;
-  const std::vector<std::uint32_t> words = range_words(c.ranges);
+  Body body{range_words(c.ranges), c.accum, {}, {}};
+  body.words.insert(body.words.end(), {float_bits(c.noise_threshold), c.adaptive() ? c.min_spp : 0u, 0u, 0u});
+  if (c.adaptive()) {
+    body.half = c.half;
+    body.converged = c.converged;
+  }
+  const std::uint64_t sum = body.checksum(h);
   write_atomically(file, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
-    const std::size_t bytes = c.accum.size() * sizeof(vec4);
-    const std::size_t word_bytes = words.size() * sizeof(std::uint32_t);
-    std::uint64_t sum = fnv1a(c.accum.data(), bytes, fnv1a(words.data(), word_bytes, fnv1a(&h, sizeof(h))));
     out.write(reinterpret_cast<const char*>(&h), sizeof(h));
-    out.write(reinterpret_cast<const char*>(words.data()), static_cast<std::streamsize>(word_bytes));
-    out.write(reinterpret_cast<const char*>(c.accum.data()), static_cast<std::streamsize>(bytes));
+    body.each([&out](const void* p, std::size_t n) {
+      out.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+    });
     out.write(reinterpret_cast<const char*>(&sum), sizeof(sum));
     if (!out) throw Error(file.string(), "cannot write checkpoint");
   });
 }
+
+namespace {
+
+int checkpoint_version(const Header& h) {
+  const char* magics[] = {kMagicOne, kMagicTwo, kMagicThree, kMagic};
+  for (int v = 4; v >= 1; --v)
+    if (std::memcmp(h.magic, magics[v - 1], sizeof(kMagic)) == 0) return v;
+  return 0;
+}
+
+// The adaptive words' threshold and minimum, checked; whether the buffers follow.
+void read_adaptive_words(const std::filesystem::path& file, const std::vector<std::uint32_t>& words, Checkpoint& c) {
+  const std::uint32_t* a = words.data() + words.size() - kAdaptiveWords;
+  c.noise_threshold = bits_float(a[0]);
+  c.min_spp = a[1];
+  if (!std::isfinite(c.noise_threshold) || c.noise_threshold < 0.0f || a[2] != 0 || a[3] != 0 ||
+      (c.adaptive() && c.min_spp == 0) || (!c.adaptive() && c.min_spp != 0))
+    throw Error(file.string(), "checkpoint has impossible adaptive sampling settings");
+}
+
+}  // namespace
 
 Checkpoint read_checkpoint(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string(), "cannot open checkpoint");
   Header h{};
   in.read(reinterpret_cast<char*>(&h), sizeof(h));
-  const int version = !in                                                       ? 0
-                      : std::memcmp(h.magic, kMagic, sizeof(kMagic)) == 0       ? 3
-                      : std::memcmp(h.magic, kMagicTwo, sizeof(kMagicTwo)) == 0 ? 2
-                      : std::memcmp(h.magic, kMagicOne, sizeof(kMagicOne)) == 0 ? 1
-                                                                                : 0;
+  const int version = in ? checkpoint_version(h) : 0;
   if (version == 0) throw Error(file.string(), "not an octrace checkpoint");
   if (h.width == 0 || h.height == 0 || h.width > 32768 || h.height > 32768)
     throw Error(file.string(), "checkpoint has an impossible image size");
-  const std::uint32_t list = version == 3 ? h.word4 : version == 2 ? h.word5 : 1u;  // ranges or seeds
+  const std::uint32_t list = version >= 3 ? h.word4 : version == 2 ? h.word5 : 1u;  // ranges or seeds
   if (list == 0 || list > kMaxRanges) throw Error(file.string(), "checkpoint has an impossible range count");
-  const std::uint64_t word_count = version == 3 ? 4ull * list : list - 1ull;
+  const std::uint64_t word_count = version >= 3 ? 4ull * list + (version == 4 ? kAdaptiveWords : 0) : list - 1ull;
+  const std::uint64_t pixels = std::uint64_t(h.width) * h.height;
+  Body body;
+  body.words.resize(word_count);
+  in.read(reinterpret_cast<char*>(body.words.data()), static_cast<std::streamsize>(word_count * 4));
+  Checkpoint c;
+  if (version == 4 && in) read_adaptive_words(file, body.words, c);
   // The size the header promises, checked before allocating it: a damaged header must not
   // ask for gigabytes.
-  const std::uint64_t expected = sizeof(Header) + word_count * sizeof(std::uint32_t) +
-                                 std::uint64_t(h.width) * h.height * sizeof(vec4) + sizeof(std::uint64_t);
+  const std::uint64_t per_pixel = sizeof(vec4) + (c.adaptive() ? sizeof(vec4) + 1 : 0);
+  const std::uint64_t expected = sizeof(Header) + word_count * sizeof(std::uint32_t) + pixels * per_pixel + 8;
   std::error_code ec;
   const std::uint64_t actual = std::filesystem::file_size(file, ec);
   if (!ec && actual < expected) throw Error(file.string(), "checkpoint is truncated");
   if (!ec && actual > expected) throw Error(file.string(), "checkpoint has trailing bytes");
-  std::vector<std::uint32_t> words(word_count);
-  const std::size_t word_bytes = words.size() * sizeof(std::uint32_t);
-  in.read(reinterpret_cast<char*>(words.data()), static_cast<std::streamsize>(word_bytes));
-  Checkpoint c;
+  body.accum.resize(pixels);
+  if (c.adaptive()) {
+    body.half.resize(pixels);
+    body.converged.resize(pixels);
+  }
+  bool first = true;  // the words are read already
+  body.each([&](void* p, std::size_t n) {
+    if (!first) in.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
+    first = false;
+  });
+  std::uint64_t sum = 0;
+  in.read(reinterpret_cast<char*>(&sum), sizeof(sum));
+  if (!in) throw Error(file.string(), "checkpoint is truncated");
+  if (in.peek() != std::char_traits<char>::eof()) throw Error(file.string(), "checkpoint has trailing bytes");
+  if (sum != body.checksum(h)) throw Error(file.string(), "checkpoint is damaged (checksum)");
+  for (std::uint8_t f : body.converged)
+    if (f > 1) throw Error(file.string(), "checkpoint has impossible converged flags");
   c.width = h.width;
   c.height = h.height;
   c.spp = h.spp;
@@ -169,20 +256,14 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   c.rays_hit = h.rays_hit;
   c.bad_samples = h.bad_samples;
   c.seconds = h.seconds;
-  c.accum.resize(static_cast<std::size_t>(h.width) * h.height);
-  const std::size_t bytes = c.accum.size() * sizeof(vec4);
-  in.read(reinterpret_cast<char*>(c.accum.data()), static_cast<std::streamsize>(bytes));
-  std::uint64_t sum = 0;
-  in.read(reinterpret_cast<char*>(&sum), sizeof(sum));
-  if (!in) throw Error(file.string(), "checkpoint is truncated");
-  if (in.peek() != std::char_traits<char>::eof()) throw Error(file.string(), "checkpoint has trailing bytes");
-  if (sum != fnv1a(c.accum.data(), bytes, fnv1a(words.data(), word_bytes, fnv1a(&h, sizeof(h)))))
-    throw Error(file.string(), "checkpoint is damaged (checksum)");
-  if (version == 3) {
-    for (std::size_t i = 0; i < words.size(); i += 4)
-      c.ranges.push_back({words[i], words[i + 1], words[i + 2], words[i + 3]});
+  c.accum = std::move(body.accum);
+  c.half = std::move(body.half);
+  c.converged = std::move(body.converged);
+  if (version >= 3) {
+    for (std::size_t i = 0; i + 4 <= 4ull * list; i += 4)
+      c.ranges.push_back({body.words[i], body.words[i + 1], body.words[i + 2], body.words[i + 3]});
   } else {
-    c.ranges = legacy_ranges(h.word4, words, h.spp);
+    c.ranges = legacy_ranges(h.word4, body.words, h.spp);
   }
   check_ranges(file, c.ranges, c.spp);
   return c;
@@ -232,6 +313,13 @@ std::vector<SampleRange> joined(std::vector<SampleRange> ranges) {
 
 Checkpoint merge_checkpoints(const std::vector<Checkpoint>& parts, const std::vector<std::string>& names) {
   if (parts.empty()) throw Error("merge: no checkpoints given");
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (!parts[i].adaptive()) continue;
+    throw Error(names[i], fmt::format("was rendered with adaptive sampling (noise threshold {}): each pixel holds as "
+                                      "many samples as that render's noise asked for, so merged it would be no "
+                                      "render's image; merge renders without --noise-threshold",
+                                      parts[i].noise_threshold));
+  }
   check_disjoint(parts, names);
   Checkpoint out = parts[0];
   for (std::size_t i = 1; i < parts.size(); ++i) {

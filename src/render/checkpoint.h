@@ -3,7 +3,9 @@
 // a hash of the scene (its file and the meshes it loads), the counters, and the
 // accumulation buffer (per pixel: rgb sum, sample count). Binary, little endian, with a
 // checksum; written atomically. A render's checkpoint holds one range; a merged one keeps
-// every range it holds, so that merging it again refuses any sample a second time.
+// every range it holds, so that merging it again refuses any sample a second time. An
+// adaptive render's also holds its noise threshold and minimum spp, the even samples'
+// sums and which pixels passed the last convergence test (render/adaptive.h).
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -46,7 +48,14 @@ struct Checkpoint {
   std::uint64_t bad_samples = 0;
   double seconds = 0.0;  // rendering time spent so far
   std::vector<vec4> accum;
+  // Adaptive sampling: the threshold (0: off) and the minimum spp it ran with; then, per
+  // pixel, the even samples' sums and whether the pixel passed the last test (0 or 1).
+  float noise_threshold = 0.0f;
+  std::uint32_t min_spp = 0;
+  std::vector<vec4> half;
+  std::vector<std::uint8_t> converged;
 
+  bool adaptive() const { return noise_threshold > 0.0f; }
   Image image() const;
 };
 
@@ -60,6 +69,8 @@ std::uint64_t hash_scene(const std::string& text, const Scene& scene);
 // Sums checkpoints of the same scene, size and depth whose samples do not overlap: the
 // image of all their samples. Ranges that continue each other (same seed and sampler)
 // become one, so the shards of one render merge into the checkpoint of that render.
+// Adaptive renders are refused: each pixel holds as many samples as that render's own
+// noise asked for, so a sum would be no render's image and could not be resumed as one.
 Checkpoint merge_checkpoints(const std::vector<Checkpoint>& parts, const std::vector<std::string>& names);
 
 }  // namespace ot

@@ -46,6 +46,8 @@ void apply_overrides(const RenderJob& job, Scene& scene) {
     throw Error("--first-sample",
                 fmt::format("{} + {} spp passes the last sample index of a sequence (2^32)", job.first_sample, r.spp));
   }
+  if (job.noise_threshold) r.noise_threshold = *job.noise_threshold;
+  if (job.min_spp) r.min_spp = *job.min_spp;
   if (static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height) > (1ull << 28)) {
     throw Error(job.scene.string(), fmt::format("render.width x render.height (or --width x --height): an image of "
                                                 "{}x{} pixels is too large (at most 268 million pixels)",
@@ -53,7 +55,28 @@ void apply_overrides(const RenderJob& job, Scene& scene) {
   }
 }
 
-Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t scene_hash) {
+// The adaptive sampling the job asks for; errors name the flag or the scene's field.
+AdaptiveSampling job_adaptive(const RenderJob& job, const RenderSettings& r) {
+  const std::string field = job.scene.string() + ": render.";
+  const std::string t_where = job.noise_threshold ? "--noise-threshold" : field + "noise_threshold";
+  const std::string m_where = job.min_spp ? "--min-spp" : field + "min_spp";
+  AdaptiveSampling a = adaptive_settings(r.noise_threshold, r.min_spp, r.spp, t_where, m_where);
+  if (job.min_spp && !a.on())
+    throw Error("--min-spp", "applies to adaptive sampling only: give --noise-threshold above 0 too");
+  a.dispatch = job.adaptive_dispatch;
+  return a;
+}
+
+// The resumed render must have tested its pixels as this one does.
+void check_resume_adaptive(const std::string& name, const Checkpoint& c, const AdaptiveSampling& a) {
+  if (c.noise_threshold != a.threshold)
+    throw Error(name, fmt::format("was rendered with noise threshold {}, not {}", c.noise_threshold, a.threshold));
+  if (a.on() && c.min_spp != static_cast<std::uint32_t>(a.min_spp))
+    throw Error(name, fmt::format("was rendered with a minimum of {} spp, not {}", c.min_spp, a.min_spp));
+}
+
+Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t scene_hash,
+                       const AdaptiveSampling& adaptive) {
   Checkpoint c = read_checkpoint(job.resume);
   const std::string name = job.resume.string();
   const RenderSettings& r = scene.render;
@@ -81,6 +104,7 @@ Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t s
   }
   if (c.spp > static_cast<std::uint32_t>(r.spp))
     throw Error(name, fmt::format("already holds {} spp, more than the {} asked for", c.spp, r.spp));
+  check_resume_adaptive(name, c, adaptive);
   return c;
 }
 
@@ -130,7 +154,24 @@ Checkpoint snapshot(Renderer& renderer, const Scene& scene, std::uint64_t scene_
   c.bad_samples = k.bad_samples;
   c.seconds = seconds;
   c.accum = renderer.accumulation();
+  if (renderer.adaptive().on()) {
+    c.noise_threshold = renderer.adaptive().threshold;
+    c.min_spp = static_cast<std::uint32_t>(renderer.adaptive().min_spp);
+    c.half = renderer.half_accumulation();
+    c.converged = renderer.converged_flags();
+  }
   return c;
+}
+
+// Samples traced (kept ones are counted per pixel, dropped ones by the GPU) and pixels stopped.
+void fill_adaptive_report(Renderer& renderer, RenderReport& report) {
+  report.noise_threshold = renderer.adaptive().threshold;
+  report.min_spp = renderer.adaptive().min_spp;
+  std::uint64_t kept = 0;
+  for (const vec4& a : renderer.accumulation()) kept += static_cast<std::uint64_t>(a.w);
+  report.samples_total = kept + renderer.counters().bad_samples;
+  const std::uint64_t pixels = std::uint64_t(report.width) * std::uint64_t(report.height);
+  report.pixels_converged = renderer.adaptive_tested() ? pixels - std::uint64_t(renderer.active_pixels()) : 0;
 }
 
 }  // namespace
@@ -168,8 +209,9 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   apply_overrides(job, scene);
   if (scene.objects.empty())
     warn(fmt::format("{}: the scene has no objects; the image shows only the background", job.scene.string()));
+  const AdaptiveSampling adaptive = job_adaptive(job, scene.render);
   std::optional<Checkpoint> resumed;
-  if (!job.resume.empty()) resumed = load_resume(job, scene, scene_hash);
+  if (!job.resume.empty()) resumed = load_resume(job, scene, scene_hash, adaptive);
 
   gpu::HeadlessContext context(job.debug_gl);
   RendererOptions options;
@@ -179,6 +221,7 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   options.sampler = job.sampler;
   Renderer renderer(context.info(), scene, options);
   renderer.set_first_sample(job.first_sample);
+  if (adaptive.on()) renderer.set_adaptive(adaptive);
   if (renderer.gpu_scene().degenerate > 0) {
     warn(fmt::format("{}: skipped {} degenerate triangles (zero area, NaN or infinite)", job.scene.string(),
                      renderer.gpu_scene().degenerate));
@@ -187,6 +230,7 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   if (resumed) {
     renderer.set_accumulation(resumed->accum, static_cast<int>(resumed->spp),
                               {resumed->rays, resumed->rays_hit, resumed->bad_samples});
+    renderer.set_adaptive_state(resumed->half, resumed->converged);
     resumed_seconds = resumed->seconds;
   }
   renderer.prepare();
@@ -202,7 +246,7 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   report.accel = renderer.accel_stats();
 
   const auto start = Clock::now();
-  while (renderer.samples() < scene.render.spp && !stop.load()) {
+  while (renderer.samples() < scene.render.spp && !renderer.all_converged() && !stop.load()) {
     renderer.render_pass();
     if (progress)
       progress(renderer.samples(), scene.render.spp, resumed_seconds + seconds_since(start),
@@ -210,8 +254,9 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   }
   glFinish();
   report.seconds = resumed_seconds + seconds_since(start);
-  report.interrupted = renderer.samples() < scene.render.spp;
+  report.interrupted = renderer.samples() < scene.render.spp && !renderer.all_converged();
   report.spp = renderer.samples();
+  fill_adaptive_report(renderer, report);
   report.first_sample = job.first_sample;
   report.sampler = job.sampler;
   report.counters = renderer.counters();
@@ -242,6 +287,10 @@ void write_stats_json(const std::filesystem::path& file, const RenderReport& r) 
   j["setup_seconds"] = r.setup_seconds;
   j["spp"] = r.spp;
   j["first_sample"] = r.first_sample;
+  j["noise_threshold"] = r.noise_threshold;
+  j["min_spp"] = r.min_spp;
+  j["samples_total"] = r.samples_total;
+  j["pixels_converged"] = r.pixels_converged;
   j["sampler"] = std::string(sampler_name(r.sampler));
   j["width"] = r.width;
   j["height"] = r.height;

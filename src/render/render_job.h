@@ -35,6 +35,10 @@ struct RenderJob {
   AccelParams accel_params;
   SamplerKind sampler = SamplerKind::Sobol;
   std::uint32_t first_sample = 0;  // the first sample index of each pixel's sequence (a shard's start)
+  // Adaptive sampling (render/adaptive.h); unset: the scene's, else off and derived.
+  std::optional<float> noise_threshold;
+  std::optional<int> min_spp;
+  AdaptiveDispatch adaptive_dispatch = AdaptiveDispatch::List;
   int tile = 256;
   ToneMap tonemap = ToneMap::Clamp;
   float exposure = 0.0f;
@@ -48,8 +52,12 @@ struct RenderJob {
 struct RenderReport {
   double seconds = 0.0;        // rendering wall time (this run plus a resumed checkpoint's)
   double setup_seconds = 0.0;  // loading, building, uploading, compiling
-  int spp = 0;
+  int spp = 0;                 // passes done (with adaptive sampling, the most samples any pixel took)
   std::uint32_t first_sample = 0;
+  float noise_threshold = 0.0f;        // 0: adaptive sampling off
+  int min_spp = 0;                     // passes before its first test
+  std::uint64_t samples_total = 0;     // samples traced, over all pixels (dropped NaN ones included)
+  std::uint64_t pixels_converged = 0;  // pixels the last test stopped
   SamplerKind sampler = SamplerKind::Sobol;
   int width = 0, height = 0;
   RenderCounters counters;

@@ -24,9 +24,13 @@ Renderer::Renderer(const gpu::GlInfo& gl, Scene& scene, const RendererOptions& o
 void Renderer::set_image_size(int width, int height) {
   width_ = width;
   height_ = height;
-  std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  accum_ = gpu::Buffer("accumulation", pixels * sizeof(vec4), nullptr, gl_);
-  ids_ = gpu::Buffer("object-id", object_ids_ ? pixels * sizeof(std::uint32_t) : 0, nullptr, gl_);
+  const std::size_t n = pixels();
+  // Adaptive sampling: the even samples' sums after the sums; the id buffer's words after
+  // the object ids as adaptive.comp lays them out.
+  const bool a = adaptive_.on();
+  accum_ = gpu::Buffer("accumulation", (a ? 2 : 1) * n * sizeof(vec4), nullptr, gl_);
+  const std::size_t id_words = a ? 4 * n + 1 : object_ids_ ? n : 0;
+  ids_ = gpu::Buffer("object-id", id_words * sizeof(std::uint32_t), nullptr, gl_);
   update_params();
   reset();
 }
@@ -35,6 +39,45 @@ void Renderer::enable_object_ids(bool on) {
   if (on == object_ids_) return;
   object_ids_ = on;
   set_image_size(width_, height_);
+}
+
+void Renderer::set_adaptive(const AdaptiveSampling& adaptive) {
+  adaptive_ = adaptive;
+  if (adaptive_.on() && adaptive_program_.id() == 0) adaptive_program_ = gpu::Program("adaptive.comp", {});
+  set_image_size(width_, height_);
+}
+
+int Renderer::active_pixels() const { return tested_ ? active_ : static_cast<int>(pixels()); }
+
+std::uint32_t Renderer::adaptive_mode() const {
+  if (!adaptive_.on()) return OT_ADAPTIVE_OFF;
+  if (!tested_) return OT_ADAPTIVE_HALF;
+  return adaptive_.dispatch == AdaptiveDispatch::List ? OT_ADAPTIVE_LIST : OT_ADAPTIVE_MASK;
+}
+
+// Stage 0 tests every pixel (when `test`), stage 1 marks and lists the active ones; the
+// list's length is read back for the passes to come.
+void Renderer::run_adaptive(bool test) {
+  const std::uint32_t zero = 0;
+  ids_.upload(&zero, sizeof(zero), 4 * pixels() * sizeof(std::uint32_t));
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+  adaptive_program_.use();
+  accum_.bind(OT_BINDING_ACCUM);
+  ids_.bind(OT_BINDING_IDS);
+  glUniform2ui(adaptive_program_.uniform("u_size"), static_cast<GLuint>(width_), static_cast<GLuint>(height_));
+  glUniform1f(adaptive_program_.uniform("u_threshold"), adaptive_.error_limit());
+  const auto groups_x = static_cast<GLuint>((width_ + 7) / 8), groups_y = static_cast<GLuint>((height_ + 7) / 8);
+  for (GLuint stage = test ? 0u : 1u; stage < 2u; ++stage) {
+    glUniform1ui(adaptive_program_.uniform("u_stage"), stage);
+    glDispatchCompute(groups_x, groups_y, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+  }
+  std::uint32_t count = 0;
+  ids_.download(&count, sizeof(count), 4 * pixels() * sizeof(std::uint32_t));
+  gpu::check_gl("adaptive sampling");
+  tested_ = true;
+  active_ = static_cast<int>(count);
+  next_tile_ = 0;
 }
 
 void Renderer::set_max_depth(int max_depth) {
@@ -93,8 +136,11 @@ void Renderer::update_params() {
 
 void Renderer::reset() {
   accum_.clear();
+  if (adaptive_.on()) ids_.clear();
   samples_ = 0;
   next_tile_ = 0;
+  tested_ = false;
+  active_ = 0;
 }
 
 const gpu::Program& Renderer::bind_kernel() {
@@ -106,6 +152,8 @@ const gpu::Program& Renderer::bind_kernel() {
   ids_.bind(OT_BINDING_IDS);
   glUniform1ui(program.uniform("u_sample_index"),
                static_cast<GLuint>(first_sample_ + static_cast<std::uint32_t>(samples_)));
+  glUniform1ui(program.uniform("u_adaptive"), adaptive_mode());
+  glUniform1ui(program.uniform("u_list_count"), static_cast<GLuint>(active_));
   return program;
 }
 
@@ -114,13 +162,15 @@ void Renderer::prepare() {
   // pixels outside the image, which writes nothing, so that timings exclude compilation.
   const gpu::Program& program = bind_kernel();
   glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(width_), static_cast<GLuint>(height_));
+  if (adaptive_.on()) glUniform1ui(program.uniform("u_adaptive"), OT_ADAPTIVE_HALF);  // tiles, not the list
   glDispatchCompute(1, 1, 1);
   glFinish();
   gpu::check_gl("kernel warm-up");
 }
 
 int Renderer::tiles_per_pass() const {
-  int t = options_.tile;
+  const int t = options_.tile;
+  if (adaptive_mode() == OT_ADAPTIVE_LIST) return (active_ + t * t - 1) / (t * t);
   return ((width_ + t - 1) / t) * ((height_ + t - 1) / t);
 }
 
@@ -131,6 +181,7 @@ void Renderer::render_pass() {
 
 Renderer::TileRect Renderer::tile_rect(int i) const {
   const int t = options_.tile;
+  if (adaptive_mode() == OT_ADAPTIVE_LIST) return {0, 0, width_, height_};
   const int tiles_x = (width_ + t - 1) / t;
   const int x = (i % tiles_x) * t, y = (i / tiles_x) * t;
   return {x, y, std::min(t, width_ - x), std::min(t, height_ - y)};
@@ -139,24 +190,33 @@ Renderer::TileRect Renderer::tile_rect(int i) const {
 bool Renderer::render_tiles(int max_tiles) {
   const gpu::Program& program = bind_kernel();
   const std::uint64_t rays_per_pixel = 2ull * static_cast<std::uint64_t>(max_depth_) + 2ull;
+  const bool list = adaptive_mode() == OT_ADAPTIVE_LIST;
+  const int chunk = options_.tile * options_.tile;
   for (int n = 0; n < max_tiles && next_tile_ < tiles_per_pass(); ++n, ++next_tile_) {
     const TileRect r = tile_rect(next_tile_);
-    const std::uint64_t bound =
-        rays_per_pixel * static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height);
-    if (pending_bound_ + bound > 0xFFFFFFFFull) {
+    const int first = next_tile_ * chunk, listed = list ? std::min(chunk, active_ - first) : 0;
+    const std::uint64_t traced = list ? static_cast<std::uint64_t>(listed)
+                                      : static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height);
+    if (pending_bound_ + rays_per_pixel * traced > 0xFFFFFFFFull) {
       read_counters();
       program.use();
       counters_.bind(OT_BINDING_COUNTERS);
     }
-    pending_bound_ += bound;
-    glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(r.x), static_cast<GLuint>(r.y));
-    glDispatchCompute(static_cast<GLuint>((r.width + 7) / 8), static_cast<GLuint>((r.height + 7) / 8), 1);
+    pending_bound_ += rays_per_pixel * traced;
+    if (list) {
+      glUniform1ui(program.uniform("u_list_offset"), static_cast<GLuint>(first));
+      glDispatchCompute(static_cast<GLuint>((listed + 63) / 64), 1, 1);
+    } else {
+      glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(r.x), static_cast<GLuint>(r.y));
+      glDispatchCompute(static_cast<GLuint>((r.width + 7) / 8), static_cast<GLuint>((r.height + 7) / 8), 1);
+    }
   }
   if (next_tile_ < tiles_per_pass()) return false;
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
   gpu::check_gl("path tracing");
   next_tile_ = 0;
   ++samples_;
+  if (adaptive_.test_after(samples_)) run_adaptive(true);
   return true;
 }
 
@@ -187,18 +247,42 @@ RenderCounters Renderer::counters() {
 }
 
 std::vector<vec4> Renderer::accumulation() const {
-  std::vector<vec4> accum(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
+  std::vector<vec4> accum(pixels());
   accum_.download(accum.data(), accum.size() * sizeof(vec4));
   return accum;
 }
 
+std::vector<vec4> Renderer::half_accumulation() const {
+  if (!adaptive_.on()) return {};
+  std::vector<vec4> half(pixels());
+  accum_.download(half.data(), half.size() * sizeof(vec4), pixels() * sizeof(vec4));
+  return half;
+}
+
+std::vector<std::uint8_t> Renderer::converged_flags() const {
+  if (!adaptive_.on()) return {};
+  std::vector<std::uint32_t> words(pixels());
+  ids_.download(words.data(), words.size() * sizeof(std::uint32_t), pixels() * sizeof(std::uint32_t));
+  return std::vector<std::uint8_t>(words.begin(), words.end());
+}
+
+void Renderer::set_adaptive_state(const std::vector<vec4>& half, const std::vector<std::uint8_t>& converged) {
+  if (!adaptive_.on()) return;
+  if (half.size() != pixels() || converged.size() != pixels())
+    throw Error("adaptive sampling's buffers do not match the image size");
+  accum_.upload(half.data(), half.size() * sizeof(vec4), pixels() * sizeof(vec4));
+  const std::vector<std::uint32_t> words(converged.begin(), converged.end());
+  ids_.upload(words.data(), words.size() * sizeof(std::uint32_t), pixels() * sizeof(std::uint32_t));
+  // The test last ran after pass min_spp or later: the passes since traced its active pixels.
+  if (samples_ >= adaptive_.min_spp) run_adaptive(false);
+}
+
 void Renderer::set_accumulation(const std::vector<vec4>& accum, int samples, const RenderCounters& counters) {
-  if (accum.size() != static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_)) {
-    throw Error("the accumulation buffer does not match the image size");
-  }
+  if (accum.size() != pixels()) throw Error("the accumulation buffer does not match the image size");
   accum_.upload(accum.data(), accum.size() * sizeof(vec4));
   samples_ = samples;
   next_tile_ = 0;
+  tested_ = false;
   read_counters();
   totals_ = counters;
 }

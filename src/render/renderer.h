@@ -1,13 +1,17 @@
 // Renderer: progressive path tracing of a Scene on the GPU. Each pass adds one sample per
 // pixel, dispatched tile by tile so that no single dispatch runs long; the accumulation
 // buffer holds per pixel the sum of samples and their count. Counters of rays traced and
-// rays that hit are summed on the GPU and read back before they could overflow.
+// rays that hit are summed on the GPU and read back before they could overflow. With
+// adaptive sampling (render/adaptive.h) the buffer also sums each pixel's even samples,
+// adaptive.comp tests the pixels on its schedule, and later passes trace only the pixels
+// still active (in chunks of tile x tile pixels of its list, or tiles with idle lanes).
 #pragma once
 #include <cstdint>
 #include <vector>
 
 #include "accel/accel.h"
 #include "image/image.h"
+#include "render/adaptive.h"
 #include "render/sampler_kind.h"
 #include "render/scene_buffers.h"
 #include "scene/gpu_scene.h"
@@ -52,6 +56,14 @@ public:
   // After scene.set_transform(object, ...): refresh that object and rebuild the accelerator.
   void object_moved(std::size_t object);
 
+  // Adaptive sampling from the next reset on (this resets).
+  void set_adaptive(const AdaptiveSampling& adaptive);
+  const AdaptiveSampling& adaptive() const { return adaptive_; }
+  // Whether adaptive.comp has tested the pixels yet, and how many the next pass traces.
+  bool adaptive_tested() const { return tested_; }
+  int active_pixels() const;
+  bool all_converged() const { return tested_ && active_ == 0; }
+
   // The viewer's picking highlight: per pixel, the object its camera ray hit.
   void enable_object_ids(bool on);
   const gpu::Buffer& object_id_buffer() const { return ids_; }
@@ -59,9 +71,11 @@ public:
   void prepare();  // compiles the kernel now rather than at the first pass
   void render_pass();
   // Renders up to max_tiles tiles of the current pass; true when that finished the pass.
+  // Once adaptive.comp has listed the active pixels, a tile is a chunk of tile x tile of them.
   bool render_tiles(int max_tiles);
   int tiles_per_pass() const;
-  // Where tile i of a pass lies (tiles go row by row), and the next tile render_tiles draws.
+  // Where tile i of a pass lies (tiles go row by row; a chunk of the list: the whole image),
+  // and the next tile render_tiles draws.
   struct TileRect {
     int x, y, width, height;
   };
@@ -75,6 +89,11 @@ public:
   RenderCounters counters();
   std::vector<vec4> accumulation() const;  // rgb sum, sample count
   void set_accumulation(const std::vector<vec4>& accum, int samples, const RenderCounters& counters);
+  // Adaptive sampling's state: the even samples' sums, and per pixel whether it passed the
+  // last test (1) or not (0). Set after set_accumulation; the active pixels follow from them.
+  std::vector<vec4> half_accumulation() const;
+  std::vector<std::uint8_t> converged_flags() const;
+  void set_adaptive_state(const std::vector<vec4>& half, const std::vector<std::uint8_t>& converged);
   Image image() const;
 
   // The first hit's albedo, shading normal and depth (along the view axis) per pixel, each
@@ -90,7 +109,7 @@ public:
   const AccelStats& accel_stats() const { return accel_.stats; }
   const Accel& accel_data() const { return accel_; }
   const GpuScene& gpu_scene() const { return gpu_scene_; }
-  std::uint64_t gpu_bytes() const { return buffers_.bytes() + accum_.bytes() + counters_.bytes(); }
+  std::uint64_t gpu_bytes() const { return buffers_.bytes() + accum_.bytes() + counters_.bytes() + ids_.bytes(); }
   const gpu::Buffer& accum_buffer() const { return accum_; }
   bool texel_fetch() const { return buffers_.texel_fetch(); }
   bool sphere_free() const { return buffers_.sphere_free(); }
@@ -99,6 +118,9 @@ private:
   void update_params();
   const gpu::Program& bind_kernel();  // the path tracer, its buffers and this pass's sample index
   void read_counters(bool force = false);
+  std::size_t pixels() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
+  std::uint32_t adaptive_mode() const;  // OT_ADAPTIVE_* of the next pass
+  void run_adaptive(bool test);         // adaptive.comp: the test (if asked), then the active list
 
   const gpu::GlInfo& gl_;
   Scene& scene_;
@@ -116,6 +138,10 @@ private:
   int next_tile_ = 0;
   std::uint64_t pending_bound_ = 0;  // most rays the GPU counters may hold now
   RenderCounters totals_;
+  AdaptiveSampling adaptive_;
+  gpu::Program adaptive_program_;
+  bool tested_ = false;  // adaptive.comp has run since the last reset
+  int active_ = 0;       // pixels it left active
 };
 
 }  // namespace ot

@@ -45,6 +45,8 @@ struct RenderSettings {
   int spp = 1000;
   int max_depth = 8;
   std::uint32_t seed = 0;
+  float noise_threshold = 0.0f;  // adaptive sampling (render/adaptive.h); 0: off
+  int min_spp = 0;               // 0: derived from the threshold
 };
 
 // Scale, then rotate about X, then Y, then Z (degrees), then translate.

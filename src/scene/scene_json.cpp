@@ -239,7 +239,7 @@ void read_camera(const Reader& r, const json& j, Camera& cam) {
 }
 
 void read_render(const Reader& r, const json& j, RenderSettings& s) {
-  r.only(j, "render", {"width", "height", "spp", "max_depth", "seed"});
+  r.only(j, "render", {"width", "height", "spp", "max_depth", "seed", "noise_threshold", "min_spp"});
   if (const json* v = r.find(j, "width")) s.width = static_cast<int>(r.integer(*v, "render.width", 1, 32768));
   if (const json* v = r.find(j, "height")) s.height = static_cast<int>(r.integer(*v, "render.height", 1, 32768));
   if (const json* v = r.find(j, "spp")) s.spp = static_cast<int>(r.integer(*v, "render.spp", 1, 1 << 24));
@@ -247,6 +247,8 @@ void read_render(const Reader& r, const json& j, RenderSettings& s) {
     s.max_depth = static_cast<int>(r.integer(*v, "render.max_depth", 0, 1024));
   if (const json* v = r.find(j, "seed"))
     s.seed = static_cast<std::uint32_t>(r.integer(*v, "render.seed", 0, 0xFFFFFFFFll));
+  if (const json* v = r.find(j, "noise_threshold")) s.noise_threshold = r.real(*v, "render.noise_threshold", 0.0, 1e30);
+  if (const json* v = r.find(j, "min_spp")) s.min_spp = static_cast<int>(r.integer(*v, "render.min_spp", 1, 1 << 24));
 }
 
 Material read_material(const Reader& r, const json& j, const std::string& name) {

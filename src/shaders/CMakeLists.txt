@@ -5,7 +5,7 @@ octrace_layer(shaders PUBLIC octrace_core)
 set(OCTRACE_SHADERS
   prelude.glsl layout.h buffers.glsl rng.glsl sampler.glsl sampling.glsl normals.glsl intersect.glsl accel.glsl
   leaf.glsl shift_stack.glsl trace_brute.glsl trace_octree.glsl trace_bvh.glsl camera.glsl bsdf.glsl surface.glsl lights.glsl
-  pathtrace.comp raycast.comp aov.comp tonemap.glsl display_resolve.comp display.vert display.frag
+  pathtrace.comp raycast.comp aov.comp adaptive.comp tonemap.glsl spp_view.glsl display_resolve.comp display.vert display.frag
   microfacet.glsl pbr.glsl environment.glsl environment_buffer.glsl
   texture.glsl texture_buffers.glsl pbr_buffers.glsl pbr_material.glsl)
 set(OCTRACE_SHADERS ${OCTRACE_SHADERS} PARENT_SCOPE)

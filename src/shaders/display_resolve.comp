@@ -5,13 +5,15 @@
 // without samples yet show the image kept from before the last reset (at its own size,
 // filtered bilinearly), so the screen never flashes black while tiles refill it. Each
 // frame resolves only the rows the tracer touched; display.frag then scales the image to
-// the window.
+// the window. The samples-per-pixel view shows each pixel's sample count instead
+// (spp_view.glsl).
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
 #include "prelude.glsl"
 #include "layout.h"
 #include "tonemap.glsl"
+#include "spp_view.glsl"
 
 // Bindings are the display's own; the renderer binds its buffers again before each dispatch.
 layout(std430, binding = 0) readonly buffer LiveBuffer { vec4 live[]; };
@@ -27,6 +29,8 @@ uniform uint u_curve;       // OT_TONEMAP_*
 uniform float u_exposure;
 uniform uint u_selected;  // object to highlight, OT_NO_OBJECT for none
 uniform uint u_has_ids;   // whether the id buffer holds one id per live pixel
+uniform uint u_spp_view;  // 1: the samples-per-pixel view, red at u_spp_max samples
+uniform float u_spp_max;
 
 // The kept image's mean colour at position p (its pixels, y down), filtered bilinearly over
 // the four nearest pixels that hold samples; black where none does.
@@ -69,6 +73,7 @@ void main() {
     mean = kept_color((vec2(q) + vec2(0.5f)) / vec2(u_live_size) * vec2(u_kept_size));
   }
   vec3 color = srgb_encode3(tonemap_curve(mean, u_curve, u_exposure));
+  if (u_spp_view != 0u) color = spp_view_color(a.w, u_spp_max);
 
   // The highlight, where this pixel's id is current (it has samples).
   if (u_selected != OT_NO_OBJECT && u_has_ids != 0u && a.w > 0.0f && ids[q.y * u_live_size.x + q.x] == u_selected) {

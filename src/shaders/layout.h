@@ -43,6 +43,14 @@ using uint = std::uint32_t;
 // FrameParams.flags
 #define OT_FLAG_OBJECT_IDS 1u  // pathtrace.comp writes the object each pixel's camera ray hit
 
+// pathtrace.comp's u_adaptive (adaptive sampling; adaptive.comp has the buffers' layout):
+// off; every pixel, summing its even samples apart too; only the pixels adaptive.comp
+// marked active (the tile's other lanes idle); the pixels of adaptive.comp's list.
+#define OT_ADAPTIVE_OFF 0u
+#define OT_ADAPTIVE_HALF 1u
+#define OT_ADAPTIVE_MASK 2u
+#define OT_ADAPTIVE_LIST 3u
+
 #define OT_NO_PRIM 0xFFFFFFFFu
 #define OT_NO_OBJECT 0xFFFFFFFFu
 #define OT_OCTREE_INTERIOR 0xFFFFFF00u

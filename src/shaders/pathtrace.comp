@@ -22,10 +22,15 @@ layout(local_size_x = 8, local_size_y = 8) in;
 #include "lights.glsl"
 
 layout(std430, binding = OT_BINDING_ACCUM) buffer AccumBuffer { vec4 accum[]; };
-layout(std430, binding = OT_BINDING_IDS) writeonly buffer IdBuffer { uint ids[]; };
+layout(std430, binding = OT_BINDING_IDS) buffer IdBuffer { uint ids[]; };
 
 uniform uvec2 u_tile_origin;
 uniform uint u_sample_index;
+// Adaptive sampling (OT_ADAPTIVE_*; the buffers' layout is in adaptive.comp): in list
+// mode, this dispatch traces list entries u_list_offset onwards, of u_list_count.
+uniform uint u_adaptive;
+uniform uint u_list_offset;
+uniform uint u_list_count;
 
 #define OT_RR_START_DEPTH 3u
 
@@ -113,10 +118,19 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOU
 void main() {
   counters_begin();
   uvec2 pixel = u_tile_origin + gl_GlobalInvocationID.xy;
+  bool inside = pixel.x < params.image_width && pixel.y < params.image_height;
+  uint pixels = params.image_width * params.image_height;
+  if (u_adaptive == OT_ADAPTIVE_LIST) {
+    uint k = u_list_offset + gl_WorkGroupID.x * 64u + gl_LocalInvocationIndex;
+    inside = k < u_list_count;
+    uint listed = inside ? ids[3u * pixels + k] : 0u;
+    pixel = uvec2(listed % params.image_width, listed / params.image_width);
+  }
+  uint index = pixel.y * params.image_width + pixel.x;
+  if (inside && u_adaptive == OT_ADAPTIVE_MASK) inside = ids[2u * pixels + index] != 0u;
   uint rays = 0u;
   uint hits = 0u;
-  if (pixel.x < params.image_width && pixel.y < params.image_height) {
-    uint index = pixel.y * params.image_width + pixel.x;
+  if (inside) {
     Sampler smp = sampler_start(params.seed, index, u_sample_index);
     uint first_object;
     vec3 radiance = trace_path(pixel, smp, rays, hits, first_object);
@@ -127,6 +141,8 @@ void main() {
       atomicAdd(group_counters[OT_COUNTER_BAD_SAMPLES], 1u);
     } else {
       accum[index] += vec4(radiance, 1.0f);
+      // The even samples' sums, from which adaptive.comp estimates each pixel's error.
+      if (u_adaptive != OT_ADAPTIVE_OFF && (u_sample_index & 1u) == 0u) accum[pixels + index] += vec4(radiance, 1.0f);
     }
   }
   atomicAdd(group_counters[OT_COUNTER_RAYS], rays);

@@ -377,6 +377,12 @@ void ViewerApp::update_rates() {
   rate_hits_ = c.rays_hit;
 }
 
+DisplaySettings ViewerApp::display_settings() const {
+  // The spp view shows red at the most samples a pixel holds now (one more mid-pass).
+  const int most = renderer_->samples() + (renderer_->next_tile() > 0 ? 1 : 0);
+  return DisplaySettings{wanted_.tonemap, wanted_.exposure, wanted_.selected, wanted_.spp_view, std::max(most, 1)};
+}
+
 void ViewerApp::draw() {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, std::max(full_width_, 0), std::max(full_height_, 0));
@@ -384,7 +390,7 @@ void ViewerApp::draw() {
   glClear(GL_COLOR_BUFFER_BIT);
   if (full_width_ > 0 && full_height_ > 0) {
     display_->resolve(renderer_->accum_buffer(), renderer_->object_id_buffer(), renderer_->width(), renderer_->height(),
-                      dirty_begin_, dirty_end_, DisplaySettings{wanted_.tonemap, wanted_.exposure, wanted_.selected});
+                      dirty_begin_, dirty_end_, display_settings());
     dirty_begin_ = std::numeric_limits<int>::max();
     dirty_end_ = 0;
     display_->present(Viewport{0, 0, full_width_, full_height_});

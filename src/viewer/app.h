@@ -65,6 +65,7 @@ private:
   void read_timers();
   void update_rates();
   void draw();
+  DisplaySettings display_settings() const;  // what the display pass shows now
   void screenshot();
   void build_missing_stats();
   PanelInfo panel_info() const;

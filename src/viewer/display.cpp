@@ -84,6 +84,8 @@ void Display::resolve(const gpu::Buffer& accum, const gpu::Buffer& ids, int widt
   glUniform1f(resolve_.uniform("u_exposure"), s.exposure);
   glUniform1ui(resolve_.uniform("u_selected"), s.selected);
   glUniform1ui(resolve_.uniform("u_has_ids"), ids.bytes() >= pixels * sizeof(std::uint32_t) ? 1u : 0u);
+  glUniform1ui(resolve_.uniform("u_spp_view"), s.spp_view ? 1u : 0u);
+  glUniform1f(resolve_.uniform("u_spp_max"), static_cast<float>(s.spp_max));
   accum.bind(0);
   ids.bind(1);
   kept_.bind(2);

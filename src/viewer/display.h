@@ -23,6 +23,8 @@ struct DisplaySettings {
   ToneMap curve = ToneMap::Clamp;
   float exposure = 0.0f;
   std::uint32_t selected = OT_NO_OBJECT;
+  bool spp_view = false;  // each pixel's sample count (spp_view.glsl) instead of its colour
+  int spp_max = 1;        // the count the view shows red
   bool operator==(const DisplaySettings&) const = default;
 };
 

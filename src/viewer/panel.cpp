@@ -59,6 +59,8 @@ void render_section(ViewState& w, PanelActions& actions) {
   int curve = static_cast<int>(w.tonemap);
   if (ImGui::Combo("tone mapping", &curve, kToneMapNames.names.data(), 3)) w.tonemap = static_cast<ToneMap>(curve);
   ImGui::SliderFloat("exposure", &w.exposure, -10.0f, 10.0f, "%.2f EV", ImGuiSliderFlags_AlwaysClamp);
+  ImGui::Checkbox("samples per pixel view", &w.spp_view);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("each pixel's sample count: dark blue 1, red the most any pixel has");
   ImGui::SliderFloat("field of view", &w.camera.fov_y, 5.0f, 150.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
   drag3("background", w.background, 0.01f, 0.0f, 1e6f);
   if (ImGui::Button("reset samples (R)")) actions.reset_accumulation = true;

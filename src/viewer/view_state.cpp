@@ -40,7 +40,8 @@ StateChange compare(const ViewState& shown, const ViewState& wanted) {
   }
   c.accel = shown.accel != wanted.accel;
   c.max_depth = shown.max_depth != wanted.max_depth;
-  c.display = shown.tonemap != wanted.tonemap || shown.exposure != wanted.exposure || shown.selected != wanted.selected;
+  c.display = shown.tonemap != wanted.tonemap || shown.exposure != wanted.exposure ||
+              shown.selected != wanted.selected || shown.spp_view != wanted.spp_view;
   c.target_spp = shown.target_spp != wanted.target_spp;
   return c;
 }

@@ -2,8 +2,8 @@
 // every setting that affects the picture or its display; compare() says, between the
 // state the renderer shows and the state the user now wants, which parts changed, and
 // so whether the accumulated samples are still valid. Tone mapping, exposure, the
-// selection and the target sample count only change how (or how long) the same samples
-// are shown; everything else starts the accumulation afresh.
+// selection, the samples-per-pixel view and the target sample count only change how (or
+// how long) the same samples are shown; everything else starts the accumulation afresh.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -26,6 +26,7 @@ struct ViewState {
   ToneMap tonemap = ToneMap::Clamp;
   float exposure = 0.0f;  // EV stops
   std::uint32_t selected = OT_NO_OBJECT;
+  bool spp_view = false;  // show each pixel's sample count instead of its colour
 };
 
 // The state a freshly loaded scene shows.
@@ -37,7 +38,7 @@ struct StateChange {
   bool accel = false;              // Renderer::set_accel
   bool max_depth = false;          // Renderer::set_max_depth
   std::vector<std::size_t> moved;  // objects with a new transform: Scene::set_transform + Renderer::object_moved
-  bool display = false;            // tone mapping, exposure or selection: only the display pass changes
+  bool display = false;            // tone mapping, exposure, selection or the spp view: only the display pass changes
   bool target_spp = false;         // refine further, or stop sooner: the samples stay valid
 
   // Whether the samples so far no longer show the wanted state.
