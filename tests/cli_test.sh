@@ -199,8 +199,8 @@ printf '{"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]},\n "render": {"
 expect_error "a scene's minimum above its spp" "ad.json: render.min_spp: minimum of 9 spp is more than the render's 8 spp" "$O" render "$T/ad.json" --out "$T/x.png" -q
 printf '{"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]},\n "render": {"noise_threshold": -1}}\n' > "$T/ad2.json"
 expect_error "a scene's negative threshold" "ad2.json:2: render.noise_threshold: -1 is out of range" "$O" render "$T/ad2.json" --out "$T/x.png" -q
-ad=(--width 32 --height 24 --spp 40 --noise-threshold 0.05 --min-spp 8)
-"$O" render "$S" "${ad[@]}" --out "$T/ad.pfm" --stats "$T/ad.stats" 2> "$T/ad.log" || fail "adaptive render"
+ad=(--width 32 --height 24 --noise-threshold 0.05 --min-spp 8)
+"$O" render "$S" "${ad[@]}" --spp 40 --out "$T/ad.pfm" --stats "$T/ad.stats" 2> "$T/ad.log" || fail "adaptive render"
 grep -q "40 spp at most, .* on average, .*% of pixels converged" "$T/ad.log" || fail "adaptive summary line: $(cat "$T/ad.log")"
 python3 - "$T/ad.stats" <<'PY' || fail "adaptive statistics"
 import json, sys
@@ -210,7 +210,7 @@ assert 0 < j["pixels_converged"] <= 32 * 24, j["pixels_converged"]
 assert j["min_spp"] == 8 and abs(j["noise_threshold"] - 0.05) < 1e-9
 PY
 "$O" render "$S" "${ad[@]}" --spp 20 --out "$T/ad20.pfm" -q || fail "adaptive part render"
-"$O" render "$S" "${ad[@]}" --resume "$T/ad20.pfm.ckpt" --out "$T/adr.pfm" -q || fail "adaptive resume"
+"$O" render "$S" "${ad[@]}" --spp 40 --resume "$T/ad20.pfm.ckpt" --out "$T/adr.pfm" -q || fail "adaptive resume"
 cmp -s "$T/ad.pfm" "$T/adr.pfm" || fail "a resumed adaptive render differs from the uninterrupted one"
 expect_error "resuming with another threshold" "was rendered with noise threshold 0.05, not 0.1" \
   "$O" render "$S" --width 32 --height 24 --spp 40 --noise-threshold 0.1 --min-spp 8 --resume "$T/ad20.pfm.ckpt" --out "$T/x.pfm" -q
