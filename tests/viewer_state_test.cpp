@@ -39,6 +39,14 @@ TEST(ViewerState, DisplayOnlyChangesKeepTheSamples) {
   EXPECT_FALSE(c.resets());
 }
 
+TEST(ViewerState, TheSamplesPerPixelViewKeepsTheSamples) {
+  ViewState w = base();
+  w.spp_view = true;
+  const StateChange c = compare(base(), w);
+  EXPECT_TRUE(c.display);
+  EXPECT_FALSE(c.resets());
+}
+
 TEST(ViewerState, TargetSamplesKeepTheSamples) {
   ViewState w = base();
   w.target_spp = 3;

@@ -202,6 +202,18 @@ void read_adaptive_words(const std::filesystem::path& file, const std::vector<st
     throw Error(file.string(), "checkpoint has impossible adaptive sampling settings");
 }
 
+void copy_header(const Header& h, Checkpoint& c) {
+  c.width = h.width;
+  c.height = h.height;
+  c.spp = h.spp;
+  c.max_depth = h.max_depth;
+  c.scene_hash = h.scene_hash;
+  c.rays = h.rays;
+  c.rays_hit = h.rays_hit;
+  c.bad_samples = h.bad_samples;
+  c.seconds = h.seconds;
+}
+
 }  // namespace
 
 Checkpoint read_checkpoint(const std::filesystem::path& file) {
@@ -235,11 +247,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     body.half.resize(pixels);
     body.converged.resize(pixels);
   }
-  bool first = true;  // the words are read already
-  body.each([&](void* p, std::size_t n) {
-    if (!first) in.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
-    first = false;
-  });
+  const auto read = [&in](void* p, std::size_t n) { in.read(static_cast<char*>(p), static_cast<std::streamsize>(n)); };
+  read(body.accum.data(), body.accum.size() * sizeof(vec4));
+  read(body.half.data(), body.half.size() * sizeof(vec4));
+  read(body.converged.data(), body.converged.size());
   std::uint64_t sum = 0;
   in.read(reinterpret_cast<char*>(&sum), sizeof(sum));
   if (!in) throw Error(file.string(), "checkpoint is truncated");
@@ -247,15 +258,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   if (sum != body.checksum(h)) throw Error(file.string(), "checkpoint is damaged (checksum)");
   for (std::uint8_t f : body.converged)
     if (f > 1) throw Error(file.string(), "checkpoint has impossible converged flags");
-  c.width = h.width;
-  c.height = h.height;
-  c.spp = h.spp;
-  c.max_depth = h.max_depth;
-  c.scene_hash = h.scene_hash;
-  c.rays = h.rays;
-  c.rays_hit = h.rays_hit;
-  c.bad_samples = h.bad_samples;
-  c.seconds = h.seconds;
+  copy_header(h, c);
   c.accum = std::move(body.accum);
   c.half = std::move(body.half);
   c.converged = std::move(body.converged);
