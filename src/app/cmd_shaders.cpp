@@ -68,8 +68,9 @@ void for_each_variant(Each each) {
       if (std::string_view(material) == "pbr") each(fmt::format("aov_{}_pbr.comp", accel), "aov.comp", defines);
     }
   }
-  // The viewer's display pass: one variant per stage.
-  for (const char* stage : {"display_resolve.comp", "display.vert", "display.frag"}) each(stage, stage, {});
+  // Adaptive sampling's pass and the viewer's display pass: one variant per stage.
+  for (const char* stage : {"adaptive.comp", "display_resolve.comp", "display.vert", "display.frag"})
+    each(stage, stage, {});
 }
 
 // The driver compiles and links every variant (the display pass's two stages together).
