@@ -207,9 +207,7 @@ void put_desc(Writer& w, const PbrDesc& d) {
   w.put(d.alpha_mode);
   w.put(d.alpha_cutoff);
   w.put_bool(d.double_sided);
-  for (const TextureSlot* s : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture,
-                               &d.emission_texture, &d.clearcoat_normal_texture})
-    put_slot(w, *s);
+  for (const TextureSlot* s : d.slots()) put_slot(w, *s);
 }
 
 PbrDesc get_desc(Reader& r, std::size_t images) {
@@ -223,9 +221,7 @@ PbrDesc get_desc(Reader& r, std::size_t images) {
   d.alpha_cutoff = r.get<float>();
   d.double_sided = r.get_bool();
   r.expect(d.alpha_mode <= OT_ALPHA_BLEND);
-  for (TextureSlot* s : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture, &d.emission_texture,
-                         &d.clearcoat_normal_texture})
-    *s = get_slot(r, images);
+  for (TextureSlot* s : d.slots()) *s = get_slot(r, images);
   return d;
 }
 

@@ -5,6 +5,7 @@
 // each image already decoded with its sRGB flag and wrap modes (image/texture.h), plus
 // the KHR_texture_transform and TEXCOORD_n of its use.
 #pragma once
+#include <array>
 #include <cstdint>
 
 #include "core/math.h"
@@ -39,6 +40,16 @@ struct PbrDesc {
   TextureSlot normal_texture;              // linear, tangent space
   TextureSlot emission_texture;            // sRGB
   TextureSlot clearcoat_normal_texture;    // linear, tangent space
+
+  // Every slot, in the order above.
+  std::array<TextureSlot*, 5> slots() {
+    return {&base_color_texture, &metallic_roughness_texture, &normal_texture, &emission_texture,
+            &clearcoat_normal_texture};
+  }
+  std::array<const TextureSlot*, 5> slots() const {
+    return {&base_color_texture, &metallic_roughness_texture, &normal_texture, &emission_texture,
+            &clearcoat_normal_texture};
+  }
 };
 
 }  // namespace ot

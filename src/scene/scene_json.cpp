@@ -248,8 +248,7 @@ struct MeshCache {
 
 // A PBR material's texture slots, moved from the mesh's images to the scene's.
 void rebase_slots(PbrDesc& d, std::int32_t base) {
-  for (TextureSlot* t : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture, &d.emission_texture,
-                         &d.clearcoat_normal_texture}) {
+  for (TextureSlot* t : d.slots()) {
     if (t->present()) t->image += base;
   }
 }

@@ -136,9 +136,7 @@ void pbr_editor(Material& m) {
   ImGui::SliderFloat("clearcoat roughness", &d.clearcoat_roughness, 0.0f, 1.0f, "%.3f", clamp);
   drag3("emission", d.emission, 0.05f, 0.0f, 1e6f);
   int textures = 0;
-  for (const TextureSlot* t : {&d.base_color_texture, &d.metallic_roughness_texture, &d.normal_texture,
-                               &d.emission_texture, &d.clearcoat_normal_texture})
-    textures += t->present() ? 1 : 0;
+  for (const TextureSlot* t : d.slots()) textures += t->present() ? 1 : 0;
   text("{} texture(s); the factors above multiply them", textures);
   m.albedo = vec3(d.base_color);
   m.emission = d.emission;
