@@ -1,9 +1,12 @@
 // The benchmark's arithmetic and reports, without a GPU: extrapolation of budgeted runs,
-// ray subsets, agreement, CSV quoting, the Markdown table's layout and the JSON keys, and
-// the scaling series' scenes.
+// ray subsets, agreement, CSV quoting, the Markdown table's layout (and the whole of it
+// against a golden file) and the JSON keys, and the scaling series' scenes.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -241,6 +244,106 @@ TEST(BenchReport, WorkPerRayOfTheCpuRows) {
   nlohmann::json j = nlohmann::json::parse(bench_json(r));
   EXPECT_DOUBLE_EQ(j["raycast"].back()["tests_per_ray"].get<double>(), 7.8125);
   EXPECT_NE(raycast_csv(r.raycast).find(",steps_per_ray,tests_per_ray,busy_steps,busy_tests,"), std::string::npos);
+}
+
+// Every section of table.md at once, for the golden file below: the machine and settings,
+// runs measured, estimated over hours and failed, a second scene for the shares, ray
+// casting (measured, every n-th, failed, counted -cpu rows) and the scaling series.
+BenchResults every_section() {
+  BenchResults r = example();
+  MachineInfo& m = r.machine;
+  m.gl_vendor = "test vendor";
+  m.gl_version = "4.6";
+  m.egl_display = "surfaceless";
+  m.memory_bytes = 8000000000;
+  m.os = "Linux 6.1 x86_64";
+  m.gpu_memory_source = "GL_NVX_gpu_memory_info";
+  m.started = "2026-01-01T10:00:00";
+  m.finished = "2026-01-01T11:00:00";
+  m.load_start = "0.50 0.40 0.30";
+  m.load_end = "1.50 1.40 1.30";
+  r.octrace_version = "9.9.9";
+  r.embree = "4.3.0";
+  BenchSettings& st = r.settings;
+  st.max_depth = 8;
+  st.budget_seconds = 60.0;
+  st.scaling_budget_seconds = 20.0;
+  st.quick = true;
+  st.rounds = 3;
+  st.diffuse_rays = 250000;
+  st.octree_params = "leaf 8, depth 10";
+  st.bvh_params = "SAH, leaf 4";
+  r.runs[0].total_seconds = 90000.0;  // a day and more: the span in days
+  r.runs[0].ms_per_frame = 1234.5;
+  r.runs[1].gpu_memory_mb = 12.6;
+  r.runs[1].gpu_bytes = 3456789.0;
+  r.runs[2].gpu_memory_used_mb = 900.4;
+  r.runs[2].ms_per_frame = 0.4;
+  RunRecord dragon = r.runs[1];
+  dragon.scene = "dragon";
+  dragon.label = "4 Stanford dragon";
+  dragon.model_triangles = 871306;
+  dragon.triangles = kNone;
+  dragon.rays_per_second = 6549062.5;
+  r.runs.push_back(dragon);
+
+  RaycastRecord none = deer_diffuse_row("none", 100.0);
+  none.triangles = 1508;
+  none.stride = 40;
+  none.over_embree = 0.01234;
+  none.agreement = 0.999876;
+  r.raycast.push_back(none);
+  RaycastRecord octree = deer_diffuse_row("octree-cpu", 630.0);
+  octree.build_seconds = 0.0123;
+  octree.bytes = 52340;
+  octree.steps_per_ray = 4.4262;
+  octree.tests_per_ray = 7.8125;
+  octree.busy_steps = 0.253;
+  octree.busy_tests = 0.261;
+  r.raycast.push_back(octree);
+  r.raycast.push_back(deer_diffuse_row("none-cpu", 10.0));
+  RaycastRecord failed_cast = deer_diffuse_row("bvh", kNone);
+  failed_cast.status = "failed";
+  failed_cast.note = "out of memory";
+  r.raycast.push_back(failed_cast);
+
+  ScalingRecord point;
+  point.mesh = "dragon 100k";
+  point.accel = "bvh";
+  point.status = "measured";
+  point.triangles = 100000;
+  point.load_seconds = 1.234;
+  point.build_seconds = 0.0456;
+  point.nodes = 20001;
+  point.height_levels = 18;
+  point.bytes_per_triangle = 57.25;
+  point.gpu_bytes_per_triangle = 120.5;
+  point.rays_per_second = 12345678.9;
+  point.primary_rays_per_second = 98765432.1;
+  point.diffuse_rays_per_second = 45678901.2;
+  r.scaling.push_back(point);
+  ScalingRecord failed_point = point;
+  failed_point.accel = "none";
+  failed_point.status = "failed";
+  failed_point.note = "over the budget";
+  r.scaling.push_back(failed_point);
+  r.wall_seconds = 3599.6;
+  return r;
+}
+
+// The whole of table.md, byte for byte, against tests/data/bench_table.md: a change to
+// the report's layout shows here as a diff (the actual text is left in the temp folder).
+TEST(BenchReport, MarkdownOfEverySectionMatchesTheGoldenFile) {
+  const std::filesystem::path golden = std::filesystem::path(OCTRACE_TEST_DATA_DIR) / "bench_table.md";
+  std::ifstream in(golden, std::ios::binary);
+  ASSERT_TRUE(in) << golden;
+  const std::string expected((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string md = bench_markdown(every_section());
+  if (md != expected) {
+    const std::filesystem::path actual = std::filesystem::temp_directory_path() / "octrace-bench_table.md";
+    std::ofstream(actual, std::ios::binary) << md;
+    ADD_FAILURE() << "bench_markdown differs from " << golden << "; it wrote " << actual;
+  }
 }
 
 TEST(BenchReport, CsvHasAHeaderAndARowPerRun) {

@@ -1,3 +1,6 @@
+// The bench's reports (bench/report.h): CSV and JSON from tables of columns, and table.md
+// built section by section: bench_markdown calls bench_header, runs_table, scene_shares,
+// raycast_section and scaling_section; the tables call a row function per record.
 #include "bench/report.h"
 
 #include <fmt/format.h>
@@ -393,6 +396,139 @@ std::string raycast_work(const std::vector<RaycastRecord>& rows) {
          table;
 }
 
+// table.md's title, command line, machine and settings.
+std::string bench_header(const BenchResults& r) {
+  const BenchSettings& st = r.settings;
+  std::string s;
+  s += "# octrace bench\n\n";
+  s += fmt::format("`{}`\n\n", st.command);
+  s += machine_markdown(r.machine, r.octrace_version);
+  s += fmt::format(
+      "- Settings: {}×{} pixels, {} samples per pixel (frames), max depth {}; a budget of {} per run{}{}; octree {}, "
+      "BVH {}\n\n",
+      st.width, st.height, st.spp, st.max_depth >= 0 ? std::to_string(st.max_depth) : "as in the scene",
+      st.budget_seconds > 0.0 ? fmt::format("{:.0f} s", st.budget_seconds) : "none", st.quick ? " (--quick)" : "",
+      st.rounds > 1 ? fmt::format("; the table measured in {} rounds, each run keeping its fastest", st.rounds) : "",
+      st.octree_params, st.bvh_params);
+  return s;
+}
+
+// One row of Table 6.2; `first` for a scene's first run, which names the scene.
+std::string run_row(const RunRecord& run, bool first, Notes& notes) {
+  std::string tris = first ? thousands(run.model_triangles) : "";
+  if (first && has(run.triangles)) tris += fmt::format(" ({} in all)", thousands(run.triangles));
+  if (run.status == "failed") {
+    return fmt::format("| {} | {} | {} | failed{} | – | – | – | – | – | – | – |\n", first ? run.label : "", tris,
+                       accel_title(run.accel), notes.mark(run.note));
+  }
+  const bool est = run.status == "estimated";
+  std::string mark = est ? notes.mark(run.note) : "";
+  double gpu_mb = has(run.gpu_memory_used_mb) ? run.gpu_memory_used_mb : run.gpu_memory_mb;
+  return fmt::format("| {} | {} | {} | {}{}{}{} | {}{} | {} | {} | {} | {} | {}{} | {} |\n", first ? run.label : "",
+                     tris, accel_title(run.accel), est ? "≈ " : "", readable(run.total_seconds),
+                     span(run.total_seconds), mark, est ? "≈ " : "", readable(run.ms_per_frame), fixed(gpu_mb, 0),
+                     fixed(run.gpu_bytes / 1e6, 2), has(run.nodes) ? thousands(run.nodes) : "–",
+                     has(run.height_levels) ? thousands(run.height_levels) : "–", thousands(run.rays_per_second),
+                     est ? " (measured)" : "", has(run.speedup) ? fmt::format("{:.1f}×", run.speedup) : "–");
+}
+
+// Table 6.2 of the thesis, reproduced: a row per run, the notes under it.
+std::string runs_table(const std::vector<RunRecord>& runs) {
+  std::string s;
+  s += "## Table 6.2, reproduced\n\n";
+  s += "Rays per second count every ray that found a hit (camera, bounce and shadow rays), as the thesis counts them; "
+       "one frame is one sample per pixel. Figures marked ≈ are estimates: the run was stopped at its time budget and "
+       "extrapolated (the notes say from what). GPU memory is the driver's account (device-wide with "
+       "GL_NVX_gpu_memory_info, the run's own allocation with GL_ATI_meminfo; – where the driver has neither); octrace "
+       "buffers are the exact bytes of octrace's own buffers (geometry, accelerator, accumulation, counters).\n\n";
+  s += "| scene | triangles | variant | total time [s] | ms per frame | GPU memory [MB] | octrace buffers [MB] | nodes "
+       "| "
+       "height | rays/s | speed-up |\n";
+  s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  Notes notes;
+  std::string last_scene;
+  for (const RunRecord& run : runs) {
+    const bool first = run.scene != last_scene;
+    last_scene = run.scene;
+    s += run_row(run, first, notes);
+  }
+  s += notes.list();
+  return s;
+}
+
+// One row of the ray-casting table.
+std::string raycast_row(const RaycastRecord& c, Notes& notes) {
+  if (c.status == "failed") {
+    return fmt::format("| {} | {} | {} | {} | {} | failed{} | – | – | – | – | – |\n", c.series, c.scene,
+                       thousands(c.triangles), c.rays, c.tracer, notes.mark(c.note));
+  }
+  return fmt::format("| {} | {} | {} | {} | {} | {}{} | {} | {} | {} | {} | {} |\n", c.series, c.scene,
+                     thousands(c.triangles), c.rays, c.tracer, thousands(c.count),
+                     has(c.stride) && c.stride > 1 ? fmt::format(" (1 in {})", thousands(c.stride)) : "",
+                     thousands(c.rays_per_second), has(c.over_embree) ? fmt::format("{:.3g}", c.over_embree) : "–",
+                     has(c.agreement) ? fmt::format("{:.3f} %", c.agreement * 100.0) : "–",
+                     fixed(c.build_seconds * 1e3, 1), thousands(c.bytes));
+}
+
+// Ray casting alone: the table of ray sets and tracers, then its speed-ups and work per ray.
+std::string raycast_section(const BenchResults& r) {
+  const BenchSettings& st = r.settings;
+  std::string s;
+  s += "\n## Ray casting alone\n\n";
+  s += fmt::format(
+      "Fixed, seeded ray sets traced without shading, as `octrace raycast` does: camera rays through every pixel "
+      "({}×{}) and {} rays leaving random surface points in cosine-distributed directions. Rays per second count "
+      "every ray cast. Embree ({}) traces the same rays on the CPU with all cores; \"vs Embree\" is the GPU's rays "
+      "per second over Embree's; \"same hit\" is the share of rays whose hit primitive equals the reference's "
+      "(Embree where present, else the octree). Tracers ending in -cpu run the traversal's C++ mirror (the very "
+      "GLSL source, compiled for the CPU) on one CPU thread, one ray after the other: what the structure buys "
+      "without SIMD lanes that wait for each other.\n\n",
+      st.width, st.height, st.diffuse_rays, r.embree);
+  s += "| series | scene | triangles | rays | tracer | rays cast | rays/s | vs Embree | same hit | build [ms] | "
+       "bytes |\n";
+  s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  Notes notes;
+  for (const RaycastRecord& c : r.raycast) s += raycast_row(c, notes);
+  s += notes.list();
+  s += raycast_speedups(r.raycast);
+  s += raycast_work(r.raycast);
+  return s;
+}
+
+// One point of the scaling series.
+std::string scaling_row(const ScalingRecord& p, Notes& notes) {
+  if (p.status == "failed") {
+    return fmt::format("| {} | {} | {} | failed{} | – | – | – | – | – | – | – | – |\n", p.mesh, thousands(p.triangles),
+                       accel_title(p.accel), notes.mark(p.note));
+  }
+  return fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", p.mesh, thousands(p.triangles),
+                     accel_title(p.accel), fixed(p.load_seconds, 2), fixed(p.build_seconds * 1e3, 1),
+                     thousands(p.nodes), thousands(p.height_levels), fixed(p.bytes_per_triangle, 1),
+                     fixed(p.gpu_bytes_per_triangle, 1), thousands(p.rays_per_second),
+                     thousands(p.primary_rays_per_second), thousands(p.diffuse_rays_per_second));
+}
+
+// The scaling series: a row per model size and accelerator, the notes under it.
+std::string scaling_section(const BenchResults& r) {
+  const BenchSettings& st = r.settings;
+  std::string s;
+  s += "\n## Scaling series\n\n";
+  s += fmt::format(
+      "The dragon's Cornell box with the dragon at five resolutions, and the bunny's with the closed bunny "
+      "subdivided twice (Loop) to 1.1 million triangles; path tracing for a budget of {:.0f} s per point at {}×{}. "
+      "Bytes per triangle: the accelerator's nodes and indices (\"accel\"), and the scene's GPU buffers "
+      "(\"GPU\": triangles, normals, materials, lights and the accelerator; the image's accumulation buffer "
+      "left out). Build time: the faster of two builds.\n\n",
+      st.scaling_budget_seconds, st.width, st.height);
+  s += "| model | triangles | accelerator | load [s] | build [ms] | nodes | height | accel B/tri | GPU B/tri | "
+       "path tracing rays/s | primary rays/s | diffuse rays/s |\n";
+  s += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  Notes notes;
+  for (const ScalingRecord& p : r.scaling) s += scaling_row(p, notes);
+  s += notes.list();
+  return s;
+}
+
 }  // namespace
 
 void prepare_out_dir(const std::filesystem::path& dir) {
@@ -455,114 +591,11 @@ std::string sweep_json(const SweepResults& r) {
 }
 
 std::string bench_markdown(const BenchResults& r) {
-  const BenchSettings& st = r.settings;
-  std::string s;
-  s += "# octrace bench\n\n";
-  s += fmt::format("`{}`\n\n", st.command);
-  s += machine_markdown(r.machine, r.octrace_version);
-  s += fmt::format(
-      "- Settings: {}×{} pixels, {} samples per pixel (frames), max depth {}; a budget of {} per run{}{}; octree {}, "
-      "BVH {}\n\n",
-      st.width, st.height, st.spp, st.max_depth >= 0 ? std::to_string(st.max_depth) : "as in the scene",
-      st.budget_seconds > 0.0 ? fmt::format("{:.0f} s", st.budget_seconds) : "none", st.quick ? " (--quick)" : "",
-      st.rounds > 1 ? fmt::format("; the table measured in {} rounds, each run keeping its fastest", st.rounds) : "",
-      st.octree_params, st.bvh_params);
-
-  s += "## Table 6.2, reproduced\n\n";
-  s += "Rays per second count every ray that found a hit (camera, bounce and shadow rays), as the thesis counts them; "
-       "one frame is one sample per pixel. Figures marked ≈ are estimates: the run was stopped at its time budget and "
-       "extrapolated (the notes say from what). GPU memory is the driver's account (device-wide with "
-       "GL_NVX_gpu_memory_info, the run's own allocation with GL_ATI_meminfo; – where the driver has neither); octrace "
-       "buffers are the exact bytes of octrace's own buffers (geometry, accelerator, accumulation, counters).\n\n";
-  s += "| scene | triangles | variant | total time [s] | ms per frame | GPU memory [MB] | octrace buffers [MB] | nodes "
-       "| "
-       "height | rays/s | speed-up |\n";
-  s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  Notes notes;
-  std::string last_scene;
-  for (const RunRecord& run : r.runs) {
-    const bool first = run.scene != last_scene;
-    last_scene = run.scene;
-    std::string tris = first ? thousands(run.model_triangles) : "";
-    if (first && has(run.triangles)) tris += fmt::format(" ({} in all)", thousands(run.triangles));
-    if (run.status == "failed") {
-      s += fmt::format("| {} | {} | {} | failed{} | – | – | – | – | – | – | – |\n", first ? run.label : "", tris,
-                       accel_title(run.accel), notes.mark(run.note));
-      continue;
-    }
-    const bool est = run.status == "estimated";
-    std::string mark = est ? notes.mark(run.note) : "";
-    double gpu_mb = has(run.gpu_memory_used_mb) ? run.gpu_memory_used_mb : run.gpu_memory_mb;
-    s += fmt::format("| {} | {} | {} | {}{}{}{} | {}{} | {} | {} | {} | {} | {}{} | {} |\n", first ? run.label : "",
-                     tris, accel_title(run.accel), est ? "≈ " : "", readable(run.total_seconds),
-                     span(run.total_seconds), mark, est ? "≈ " : "", readable(run.ms_per_frame), fixed(gpu_mb, 0),
-                     fixed(run.gpu_bytes / 1e6, 2), has(run.nodes) ? thousands(run.nodes) : "–",
-                     has(run.height_levels) ? thousands(run.height_levels) : "–", thousands(run.rays_per_second),
-                     est ? " (measured)" : "", has(run.speedup) ? fmt::format("{:.1f}×", run.speedup) : "–");
-  }
-  s += notes.list();
+  std::string s = bench_header(r);
+  s += runs_table(r.runs);
   s += scene_shares(r.runs);
-
-  if (!r.raycast.empty()) {
-    s += "\n## Ray casting alone\n\n";
-    s += fmt::format(
-        "Fixed, seeded ray sets traced without shading, as `octrace raycast` does: camera rays through every pixel "
-        "({}×{}) and {} rays leaving random surface points in cosine-distributed directions. Rays per second count "
-        "every ray cast. Embree ({}) traces the same rays on the CPU with all cores; \"vs Embree\" is the GPU's rays "
-        "per second over Embree's; \"same hit\" is the share of rays whose hit primitive equals the reference's "
-        "(Embree where present, else the octree). Tracers ending in -cpu run the traversal's C++ mirror (the very "
-        "GLSL source, compiled for the CPU) on one CPU thread, one ray after the other: what the structure buys "
-        "without SIMD lanes that wait for each other.\n\n",
-        st.width, st.height, st.diffuse_rays, r.embree);
-    s += "| series | scene | triangles | rays | tracer | rays cast | rays/s | vs Embree | same hit | build [ms] | "
-         "bytes |\n";
-    s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
-    Notes rnotes;
-    for (const RaycastRecord& c : r.raycast) {
-      if (c.status == "failed") {
-        s += fmt::format("| {} | {} | {} | {} | {} | failed{} | – | – | – | – | – |\n", c.series, c.scene,
-                         thousands(c.triangles), c.rays, c.tracer, rnotes.mark(c.note));
-        continue;
-      }
-      s += fmt::format("| {} | {} | {} | {} | {} | {}{} | {} | {} | {} | {} | {} |\n", c.series, c.scene,
-                       thousands(c.triangles), c.rays, c.tracer, thousands(c.count),
-                       has(c.stride) && c.stride > 1 ? fmt::format(" (1 in {})", thousands(c.stride)) : "",
-                       thousands(c.rays_per_second), has(c.over_embree) ? fmt::format("{:.3g}", c.over_embree) : "–",
-                       has(c.agreement) ? fmt::format("{:.3f} %", c.agreement * 100.0) : "–",
-                       fixed(c.build_seconds * 1e3, 1), thousands(c.bytes));
-    }
-    s += rnotes.list();
-    s += raycast_speedups(r.raycast);
-    s += raycast_work(r.raycast);
-  }
-
-  if (!r.scaling.empty()) {
-    s += "\n## Scaling series\n\n";
-    s += fmt::format(
-        "The dragon's Cornell box with the dragon at five resolutions, and the bunny's with the closed bunny "
-        "subdivided twice (Loop) to 1.1 million triangles; path tracing for a budget of {:.0f} s per point at {}×{}. "
-        "Bytes per triangle: the accelerator's nodes and indices (\"accel\"), and the scene's GPU buffers "
-        "(\"GPU\": triangles, normals, materials, lights and the accelerator; the image's accumulation buffer "
-        "left out). Build time: the faster of two builds.\n\n",
-        st.scaling_budget_seconds, st.width, st.height);
-    s += "| model | triangles | accelerator | load [s] | build [ms] | nodes | height | accel B/tri | GPU B/tri | "
-         "path tracing rays/s | primary rays/s | diffuse rays/s |\n";
-    s += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    Notes snotes;
-    for (const ScalingRecord& p : r.scaling) {
-      if (p.status == "failed") {
-        s += fmt::format("| {} | {} | {} | failed{} | – | – | – | – | – | – | – | – |\n", p.mesh,
-                         thousands(p.triangles), accel_title(p.accel), snotes.mark(p.note));
-        continue;
-      }
-      s += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", p.mesh,
-                       thousands(p.triangles), accel_title(p.accel), fixed(p.load_seconds, 2),
-                       fixed(p.build_seconds * 1e3, 1), thousands(p.nodes), thousands(p.height_levels),
-                       fixed(p.bytes_per_triangle, 1), fixed(p.gpu_bytes_per_triangle, 1), thousands(p.rays_per_second),
-                       thousands(p.primary_rays_per_second), thousands(p.diffuse_rays_per_second));
-    }
-    s += snotes.list();
-  }
+  if (!r.raycast.empty()) s += raycast_section(r);
+  if (!r.scaling.empty()) s += scaling_section(r);
   s += fmt::format("\nThe benchmark took {}s in all. Every figure, unrounded, is in bench.json and the CSV files.\n",
                    fixed(r.wall_seconds, 0));
   return s;
