@@ -1,5 +1,6 @@
 // image.cpp: tone mapping and sRGB, and the three writers read back exactly (PFM, EXR)
-// or as expected (PNG); writes are atomic and refuse unknown formats.
+// or as expected (PNG); writes are atomic and refuse unknown formats; extensions are
+// compared lower-cased.
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
@@ -103,6 +104,15 @@ TEST(Image, WritesAreAtomicAndCheckTheirTarget) {
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::temp_directory_path())) {
     EXPECT_EQ(entry.path().filename().string().find("octrace-atomic.pfm.tmp"), std::string::npos);
   }
+}
+
+TEST(Image, ExtensionIsLowerCasedWithItsDot) {
+  EXPECT_EQ(image_extension("out/a.EXR"), ".exr");
+  EXPECT_EQ(image_extension("b.Png"), ".png");
+  EXPECT_EQ(image_extension("c.tar.PFM"), ".pfm");
+  EXPECT_EQ(image_extension("no-extension"), "");
+  EXPECT_TRUE(is_image_extension("d.EXR"));
+  EXPECT_FALSE(is_image_extension("e.bmp"));
 }
 
 }  // namespace

@@ -19,12 +19,6 @@
 namespace ot {
 namespace {
 
-std::string extension(const std::filesystem::path& file) {
-  std::string e = file.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
-
 void write_pfm(const std::filesystem::path& tmp, const Image& image) {
   std::ofstream out(tmp, std::ios::binary);
   out << "PF\n" << image.width << " " << image.height << "\n-1.0\n";
@@ -101,14 +95,20 @@ std::vector<std::uint8_t> to_srgb8(const Image& image, ToneMap curve, float expo
   return out;
 }
 
+std::string image_extension(const std::filesystem::path& file) {
+  std::string e = file.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
 bool is_image_extension(const std::filesystem::path& file) {
-  std::string e = extension(file);
+  std::string e = image_extension(file);
   return e == ".png" || e == ".exr" || e == ".pfm";
 }
 
 void write_image(const std::filesystem::path& file, const Image& image, ToneMap curve, float exposure_ev,
                  const std::vector<ImageLayer>& layers) {
-  std::string e = extension(file);
+  std::string e = image_extension(file);
   if (!is_image_extension(file)) {
     throw Error(file.string(), "unknown image format \"" + e + "\" (expected .png, .exr or .pfm)");
   }
@@ -181,7 +181,7 @@ Image read_exr(const std::filesystem::path& file, const std::string& layer, std:
 }
 
 Image read_image(const std::filesystem::path& file) {
-  std::string e = extension(file);
+  std::string e = image_extension(file);
   if (e == ".pfm") return read_pfm(file);
   if (e == ".exr") return read_exr(file);
   int w = 0, h = 0, n = 0;

@@ -49,6 +49,8 @@ void write_image(const std::filesystem::path& file, const Image& image, ToneMap 
                  float exposure_ev = 0.0f, const std::vector<ImageLayer>& layers = {});
 // Whether write_image knows the extension of `file`.
 bool is_image_extension(const std::filesystem::path& file);
+// The extension of `file` with its dot, lower-cased (".exr" for "a.EXR"; "" without one).
+std::string image_extension(const std::filesystem::path& file);
 
 Image read_pfm(const std::filesystem::path& file);
 // The RGB channels, or those of a layer ("albedo" with "RGB": albedo.R, albedo.G, albedo.B

@@ -84,11 +84,7 @@ Checkpoint load_resume(const RenderJob& job, const Scene& scene, std::uint64_t s
   return c;
 }
 
-bool is_exr(const std::filesystem::path& file) {
-  std::string e = file.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e == ".exr";
-}
+bool is_exr(const std::filesystem::path& file) { return image_extension(file) == ".exr"; }
 
 // The outputs: --out, --checkpoint, --stats, and an AOV file for each --aov beside a PNG or PFM.
 std::vector<FileRole> output_roles(const RenderJob& job, const std::filesystem::path& ckpt) {
