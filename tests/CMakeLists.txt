@@ -129,6 +129,8 @@ if(OCTRACE_BUILD_VIEWER)
     viewer_edit_test.cpp
     viewer_budget_test.cpp
     viewer_tonemap_test.cpp
+    viewer_timer_ring_test.cpp
+    viewer_tile_plan_test.cpp
   )
   target_link_libraries(octrace_viewer_tests PRIVATE octrace_viewer octrace_test_support GTest::gtest_main)
   gtest_discover_tests(octrace_viewer_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

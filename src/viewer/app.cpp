@@ -13,20 +13,12 @@
 #include "core/error.h"
 #include "viewer/object_edit.h"
 #include "viewer/screenshot.h"
+#include "viewer/tile_plan.h"
 
 namespace ot::viewer {
 namespace {
 
 constexpr double kSettleSeconds = 0.3;  // after the last change, the view counts as still
-
-// Drivers whose timer queries do not time GPU work (software rasterisers run the
-// dispatches on the CPU before the query ends): their frame times are wall clock.
-bool software_renderer(const std::string& renderer) {
-  for (const char* name : {"llvmpipe", "softpipe", "SwiftShader", "Software Rasterizer"}) {
-    if (renderer.find(name) != std::string::npos) return true;
-  }
-  return false;
-}
 
 // Pixels in `count` tiles of the renderer's pass from tile `first`.
 std::uint64_t tile_pixels(const Renderer& r, int first, int count) {
@@ -109,15 +101,12 @@ ViewerApp::ViewerApp(const ViewerOptions& o)
   for (std::size_t i = 0; i < scene_.objects.size(); ++i) lights_[i] = is_light(scene_, scene_.materials, i);
   const Aabb bounds = scene_.bounds();
   scene_size_ = bounds.empty() ? 1.0f : std::max(glm::length(bounds.extent()), 1e-6f);
-  gpu_timer_ = !software_renderer(gl_.renderer);
-  glGenQueries(4, queries_);
+  timers_ = std::make_unique<TimerRing>(!software_renderer(gl_.renderer));
   gpu::check_gl("viewer set-up");
   log(fmt::format("ready: {} x {}, {}, {}", full_width_, full_height_, accel_name(o.accel), gl_.renderer));
 }
 
-ViewerApp::~ViewerApp() {
-  if (window_) glDeleteQueries(4, queries_);
-}
+ViewerApp::~ViewerApp() = default;
 
 void ViewerApp::log(const std::string& line) const {
   if (!options_.verbose) return;
@@ -184,7 +173,7 @@ void ViewerApp::frame(double dt) {
     if (actions.accel_stats_open) build_missing_stats();
     choose_resolution();
     trace();
-    read_timers();
+    timers_->read();
     update_rates();
     // A screenshot is of the full-size image: asked for while a moving view shows a
     // preview, it is taken once the image is back at full size with a sample.
@@ -288,13 +277,9 @@ void ViewerApp::trace() {
     return;
   }
   converged_logged_ = false;
-  const std::uint64_t allowed = budget_.frame_pixels();
-  const double limit = budget_.settings().frame_seconds;
-  const bool timing = gpu_timer_ && !query_pending_[query_next_];
-  if (timing) glBeginQuery(GL_TIME_ELAPSED, queries_[query_next_]);
+  FrameTiles frame{budget_.frame_pixels(), budget_.settings().frame_seconds};
+  timers_->begin();
   const double t0 = now();
-  std::uint64_t pixels = 0;
-  int tiles = 0;
   try {
     for (;;) {
       if (tiles_done_ == 0) {
@@ -302,62 +287,35 @@ void ViewerApp::trace() {
         if (t != tile_) renderer_->set_tile(t);
         tile_ = t;
       }
-      const int left = renderer_->tiles_per_pass() - tiles_done_;
-      const std::uint64_t tile_px = static_cast<std::uint64_t>(tile_) * static_cast<std::uint64_t>(tile_);
-      int n = 1;
-      if (allowed > 0) {
-        // Stop at the budget; on drivers that trace at dispatch (llvmpipe) the clock also
-        // stops a frame whose tiles turn out costlier than estimated.
-        if (tiles > 0 && (pixels + tile_px > allowed || now() - t0 >= limit)) break;
-        const std::uint64_t fit = std::max<std::uint64_t>(1, (allowed - std::min(allowed, pixels)) / tile_px);
-        const std::uint64_t chunk = std::max<std::uint64_t>(1, allowed / tile_px / 4);
-        n = static_cast<int>(std::min<std::uint64_t>({fit, chunk, static_cast<std::uint64_t>(left)}));
-      }
-      pixels += tile_pixels(*renderer_, tiles_done_, n);
+      const int n = next_tile_batch(frame, tile_, renderer_->tiles_per_pass() - tiles_done_, now() - t0);
+      if (n == 0) break;
+      frame.pixels += tile_pixels(*renderer_, tiles_done_, n);
       // The rows these tiles cover need resolving.
       const Renderer::TileRect first = renderer_->tile_rect(tiles_done_);
       const Renderer::TileRect last = renderer_->tile_rect(std::min(tiles_done_ + n, renderer_->tiles_per_pass()) - 1);
       dirty_begin_ = std::min(dirty_begin_, first.y);
       dirty_end_ = std::max(dirty_end_, last.y + last.height);
       const bool done = renderer_->render_tiles(n);
-      tiles += n;
+      frame.tiles += n;
       tiles_done_ += n;
       if (done) {
         tiles_done_ = 0;
         // While the view moves, one pass shows it; more would refine a view about to change.
         if (renderer_->samples() >= wanted_.target_spp || interacting()) break;
       }
-      if (allowed == 0) break;
+      if (frame.allowed == 0) break;
     }
   } catch (const Error& e) {
     recover(e);
   }
   glFinish();
-  if (timing) {
-    glEndQuery(GL_TIME_ELAPSED);
-    query_pending_[query_next_] = true;
-    query_next_ = (query_next_ + 1) % 4;
-  }
+  timers_->end();
   const double seconds = now() - t0;
-  budget_.record(pixels, seconds);
+  budget_.record(frame.pixels, seconds);
   trace_seconds_total_ += seconds;
   wall_trace_ms_ = seconds * 1e3;
   longest_trace_ms_ = std::max(longest_trace_ms_, wall_trace_ms_);
-  tiles_last_frame_ = tiles;
-}
-
-void ViewerApp::read_timers() {
-  for (int k = 0; k < 4; ++k) {
-    if (!query_pending_[k]) continue;
-    GLint available = 0;
-    glGetQueryObjectiv(queries_[k], GL_QUERY_RESULT_AVAILABLE, &available);
-    if (!available) continue;
-    GLuint64 ns = 0;
-    glGetQueryObjectui64v(queries_[k], GL_QUERY_RESULT, &ns);
-    query_pending_[k] = false;
-    if (ns == 0) gpu_timer_ = false;  // this driver's timer does not see the dispatches
-    gpu_trace_ms_ = static_cast<double>(ns) * 1e-6;
-  }
+  tiles_last_frame_ = frame.tiles;
 }
 
 void ViewerApp::update_rates() {
@@ -430,8 +388,8 @@ PanelInfo ViewerApp::panel_info() const {
   p.tile = tile_;
   p.tiles_per_frame = tiles_last_frame_;
   p.frame_ms = frame_ms_;
-  p.gpu_timer = gpu_timer_;
-  p.trace_ms = gpu_timer_ ? gpu_trace_ms_ : wall_trace_ms_;
+  p.gpu_timer = timers_->enabled();
+  p.trace_ms = timers_->enabled() ? timers_->last_ms() : wall_trace_ms_;
   p.rays_per_second = rays_per_second_;
   p.triangles = renderer_->gpu_scene().triangles.size();
   p.spheres = renderer_->gpu_scene().spheres.size();

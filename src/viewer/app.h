@@ -1,7 +1,8 @@
 // The viewer's application object (internal to src/viewer): owns the window, the
 // renderer, the display pass and the ImGui context, and runs one frame at a time:
 // input -> panel -> apply what changed -> trace within the frame budget -> draw.
-// app.cpp holds the frame loop, app_input.cpp the mouse and keyboard.
+// app.cpp holds the frame loop, app_input.cpp the mouse and keyboard; timer_ring.h times
+// the tracing on the GPU, tile_plan.h sizes each frame's batches of tiles.
 #pragma once
 #include <chrono>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "viewer/gestures.h"
 #include "viewer/panel.h"
 #include "viewer/picking.h"
+#include "viewer/timer_ring.h"
 #include "viewer/view_state.h"
 #include "viewer/viewer.h"
 #include "viewer/window.h"
@@ -62,7 +64,6 @@ private:
   void recover(const Error& e);
   void choose_resolution();
   void trace();
-  void read_timers();
   void update_rates();
   void draw();
   void screenshot();
@@ -126,12 +127,9 @@ private:
   bool converged_logged_ = false;
 
   Clock::time_point start_ = Clock::now();
-  double frame_ms_ = 0.0, wall_trace_ms_ = 0.0, gpu_trace_ms_ = 0.0, longest_trace_ms_ = 0.0, longest_frame_ms_ = 0.0;
+  double frame_ms_ = 0.0, wall_trace_ms_ = 0.0, longest_trace_ms_ = 0.0, longest_frame_ms_ = 0.0;
   double trace_seconds_total_ = 0.0;
-  bool gpu_timer_ = false;  // the driver's timer queries measure GPU time (not llvmpipe)
-  unsigned queries_[4] = {0, 0, 0, 0};
-  bool query_pending_[4] = {false, false, false, false};
-  int query_next_ = 0;
+  std::unique_ptr<TimerRing> timers_;  // the tracing's GPU time, where the driver's timer measures it
   double rate_time_ = 0.0, rate_trace_seconds_ = 0.0;
   std::uint64_t rate_hits_ = 0;
   double rays_per_second_ = 0.0;
