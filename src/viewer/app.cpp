@@ -277,7 +277,7 @@ void ViewerApp::trace() {
     return;
   }
   converged_logged_ = false;
-  FrameTiles frame{budget_.frame_pixels(), budget_.settings().frame_seconds};
+  FrameTiles this_frame{budget_.frame_pixels(), budget_.settings().frame_seconds};
   timers_->begin();
   const double t0 = now();
   try {
@@ -287,23 +287,23 @@ void ViewerApp::trace() {
         if (t != tile_) renderer_->set_tile(t);
         tile_ = t;
       }
-      const int n = next_tile_batch(frame, tile_, renderer_->tiles_per_pass() - tiles_done_, now() - t0);
+      const int n = next_tile_batch(this_frame, tile_, renderer_->tiles_per_pass() - tiles_done_, now() - t0);
       if (n == 0) break;
-      frame.pixels += tile_pixels(*renderer_, tiles_done_, n);
+      this_frame.pixels += tile_pixels(*renderer_, tiles_done_, n);
       // The rows these tiles cover need resolving.
       const Renderer::TileRect first = renderer_->tile_rect(tiles_done_);
       const Renderer::TileRect last = renderer_->tile_rect(std::min(tiles_done_ + n, renderer_->tiles_per_pass()) - 1);
       dirty_begin_ = std::min(dirty_begin_, first.y);
       dirty_end_ = std::max(dirty_end_, last.y + last.height);
       const bool done = renderer_->render_tiles(n);
-      frame.tiles += n;
+      this_frame.tiles += n;
       tiles_done_ += n;
       if (done) {
         tiles_done_ = 0;
         // While the view moves, one pass shows it; more would refine a view about to change.
         if (renderer_->samples() >= wanted_.target_spp || interacting()) break;
       }
-      if (frame.allowed == 0) break;
+      if (this_frame.allowed == 0) break;
     }
   } catch (const Error& e) {
     recover(e);
@@ -311,11 +311,11 @@ void ViewerApp::trace() {
   glFinish();
   timers_->end();
   const double seconds = now() - t0;
-  budget_.record(frame.pixels, seconds);
+  budget_.record(this_frame.pixels, seconds);
   trace_seconds_total_ += seconds;
   wall_trace_ms_ = seconds * 1e3;
   longest_trace_ms_ = std::max(longest_trace_ms_, wall_trace_ms_);
-  tiles_last_frame_ = frame.tiles;
+  tiles_last_frame_ = this_frame.tiles;
 }
 
 void ViewerApp::update_rates() {
