@@ -5,9 +5,10 @@
 // all their samples, AOV layers hold a known plane's albedo, normal and depth, the
 // statistics file holds every field, and outputs that cannot be written or that clash are
 // refused before rendering. Adaptive sampling: deterministic, resumed bit for bit, the same
-// under either dispatch, a flat image stops at the minimum, the noise at a light's edge
-// takes more samples than a flat background, unstopped pixels hold exactly the samples of
-// a render without it, and merge refuses adaptive checkpoints.
+// under either dispatch, a flat image stops at the minimum, unconverged pixels keep their
+// neighbours traced, the noise at a light's edge takes more samples than a flat
+// background, unstopped pixels hold exactly the samples of a render without it, and merge
+// refuses adaptive checkpoints.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -402,6 +403,31 @@ TEST(RenderJob, TheNoisyEdgeOfALightTakesMoreSamplesThanTheFlatBackground) {
   }
   EXPECT_EQ(border, 16.0f);  // far from the sphere: black, every sample alike
   EXPECT_GT(most, 64.0f);    // its edge is far from converged at the minimum
+}
+
+// One test (after 16 passes) and 8 passes after it: a pixel took those 8 exactly when it
+// or one of its 8 neighbours had not converged.
+TEST(RenderJob, AdaptiveTracesThePixelsNearUnconvergedOnes) {
+  std::atomic<bool> never{false};
+  run_render_job(adaptive_job("ad-dilate.pfm", 24, 0.02f, 16), never, nullptr);
+  const Checkpoint c = read_checkpoint(temp("ad-dilate.pfm.ckpt"));
+  const int w = 40, h = 30;
+  int active = 0, stopped = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      bool open = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx >= 0 && ny >= 0 && nx < w && ny < h) open = open || c.converged[std::size_t(ny * w + nx)] == 0;
+        }
+      const float n = c.accum[std::size_t(y * w + x)].w;
+      ASSERT_EQ(n, open ? 24.0f : 16.0f) << x << ", " << y;
+      (open ? active : stopped) += 1;
+    }
+  }
+  EXPECT_GT(active, 0);
+  EXPECT_GT(stopped, 0);
 }
 
 // Pixels an adaptive render never stopped hold exactly the sums of a render without it;
