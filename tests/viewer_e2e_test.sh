@@ -3,7 +3,8 @@
 # input events from xdotool -- F1, a click, a drag, P, a resize, R, Esc -- against a scene
 # of known geometry (a red sphere before a grey wall, seen head-on); checks the viewer's
 # log of actions (--verbose), the screenshot file and the window's pixels (ImageMagick's
-# import). Also: without a display, or with bad input, one error line and exit 1.
+# import). Also: without a display, or with bad input, one error line and exit 1; a
+# scene's noise threshold makes the viewer stop where every pixel has converged.
 # Run with OCTRACE (the binary) set.
 set -u
 O=$OCTRACE
@@ -179,4 +180,14 @@ grep -q "^view: quit after" log.txt || fail "no quit line"
 longest=$(sed -n 's/.*longest tracing block \([0-9]*\) ms.*/\1/p' log.txt)
 [ -n "$longest" ] && [ "$longest" -le 200 ] || fail "a tracing block took ${longest:-?} ms"
 [ -s err.txt ] && fail "stderr is not empty"
+
+# Adaptive sampling: a flat background converges everywhere at the scene's minimum, and
+# refinement stops there, far below the target.
+cat > flat.json << 'JSON'
+{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+ "render": {"width": 64, "height": 48, "spp": 500, "noise_threshold": 0.01, "min_spp": 8},
+ "background": [0.6, 0.6, 0.6], "objects": []}
+JSON
+timeout 120 "$O" view flat.json --verbose --max-frames 60 --no-preview > flat.txt 2> flat-err.txt || fail "the adaptive view failed: $(cat flat-err.txt)"
+grep -q "^view: converged at 8 spp" flat.txt || fail "the adaptive view did not stop at its minimum: $(cat flat.txt)"
 finish

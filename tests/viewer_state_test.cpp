@@ -47,6 +47,15 @@ TEST(ViewerState, TheSamplesPerPixelViewKeepsTheSamples) {
   EXPECT_FALSE(c.resets());
 }
 
+TEST(ViewerState, TheNoiseThresholdResets) {
+  ViewState w = base();
+  w.noise_threshold = 0.01f;
+  const StateChange c = compare(base(), w);
+  EXPECT_TRUE(c.adaptive);
+  EXPECT_TRUE(c.resets());
+  EXPECT_FALSE(c.display);
+}
+
 TEST(ViewerState, TargetSamplesKeepTheSamples) {
   ViewState w = base();
   w.target_spp = 3;

@@ -187,6 +187,13 @@ Renderer::TileRect Renderer::tile_rect(int i) const {
   return {x, y, std::min(t, width_ - x), std::min(t, height_ - y)};
 }
 
+std::uint64_t Renderer::tile_pixel_count(int i) const {
+  const int chunk = options_.tile * options_.tile;
+  if (adaptive_mode() == OT_ADAPTIVE_LIST) return static_cast<std::uint64_t>(std::clamp(active_ - i * chunk, 0, chunk));
+  const TileRect r = tile_rect(i);
+  return static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height);
+}
+
 bool Renderer::render_tiles(int max_tiles) {
   const gpu::Program& program = bind_kernel();
   const std::uint64_t rays_per_pixel = 2ull * static_cast<std::uint64_t>(max_depth_) + 2ull;
@@ -194,9 +201,8 @@ bool Renderer::render_tiles(int max_tiles) {
   const int chunk = options_.tile * options_.tile;
   for (int n = 0; n < max_tiles && next_tile_ < tiles_per_pass(); ++n, ++next_tile_) {
     const TileRect r = tile_rect(next_tile_);
-    const int first = next_tile_ * chunk, listed = list ? std::min(chunk, active_ - first) : 0;
-    const std::uint64_t traced = list ? static_cast<std::uint64_t>(listed)
-                                      : static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height);
+    const int first = next_tile_ * chunk;
+    const std::uint64_t traced = tile_pixel_count(next_tile_);
     if (pending_bound_ + rays_per_pixel * traced > 0xFFFFFFFFull) {
       read_counters();
       program.use();
@@ -205,7 +211,7 @@ bool Renderer::render_tiles(int max_tiles) {
     pending_bound_ += rays_per_pixel * traced;
     if (list) {
       glUniform1ui(program.uniform("u_list_offset"), static_cast<GLuint>(first));
-      glDispatchCompute(static_cast<GLuint>((listed + 63) / 64), 1, 1);
+      glDispatchCompute(static_cast<GLuint>((traced + 63) / 64), 1, 1);
     } else {
       glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(r.x), static_cast<GLuint>(r.y));
       glDispatchCompute(static_cast<GLuint>((r.width + 7) / 8), static_cast<GLuint>((r.height + 7) / 8), 1);

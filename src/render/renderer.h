@@ -80,6 +80,7 @@ public:
     int x, y, width, height;
   };
   TileRect tile_rect(int i) const;
+  std::uint64_t tile_pixel_count(int i) const;  // the pixels tile i traces
   int next_tile() const { return next_tile_; }
 
   int samples() const { return samples_; }

@@ -31,10 +31,7 @@ bool software_renderer(const std::string& renderer) {
 // Pixels in `count` tiles of the renderer's pass from tile `first`.
 std::uint64_t tile_pixels(const Renderer& r, int first, int count) {
   std::uint64_t pixels = 0;
-  for (int i = first; i < std::min(first + count, r.tiles_per_pass()); ++i) {
-    const Renderer::TileRect t = r.tile_rect(i);
-    pixels += static_cast<std::uint64_t>(t.width) * static_cast<std::uint64_t>(t.height);
-  }
+  for (int i = first; i < std::min(first + count, r.tiles_per_pass()); ++i) pixels += r.tile_pixel_count(i);
   return pixels;
 }
 
@@ -101,6 +98,7 @@ ViewerApp::ViewerApp(const ViewerOptions& o)
   shown_ = initial_state(scene_, o.accel);
   shown_.tonemap = o.tonemap;
   shown_.exposure = o.exposure;
+  if (shown_.noise_threshold > 0.0f) set_adaptive(shown_);
   wanted_ = shown_;
   home_ = scene_.camera;
   emissive_once_.resize(scene_.materials.size());
@@ -131,8 +129,8 @@ int ViewerApp::run() {
   double last = now();
   while (!quit_ && !glfwWindowShouldClose(window_->handle())) {
     // Idle (waiting for events) only once the full-resolution image has its samples.
-    const bool busy = (full_width_ > 0 && (renderer_->samples() < wanted_.target_spp || divisor_ > 1)) ||
-                      gestures_.active() || interacting() || screenshot_requested_ || reset_requested_;
+    const bool busy = (full_width_ > 0 && (!refined() || divisor_ > 1)) || gestures_.active() || interacting() ||
+                      screenshot_requested_ || reset_requested_;
     if (busy) {
       glfwPollEvents();
     } else {
@@ -244,6 +242,7 @@ void ViewerApp::apply_changes() {
     renderer_->camera_changed();
   }
   if (c.max_depth) renderer_->set_max_depth(wanted_.max_depth);
+  if (c.adaptive) set_adaptive(wanted_);
   if (c.accel) {
     renderer_->set_accel(wanted_.accel);
     log(fmt::format("accelerator {}", accel_name(wanted_.accel)));
@@ -279,7 +278,7 @@ void ViewerApp::choose_resolution() {
 
 void ViewerApp::trace() {
   tiles_last_frame_ = 0;
-  if (renderer_->samples() >= wanted_.target_spp) {
+  if (refined()) {
     if (!converged_logged_ && divisor_ == 1) {
       log(fmt::format("converged at {} spp", renderer_->samples()));
       converged_logged_ = true;
@@ -324,7 +323,7 @@ void ViewerApp::trace() {
       if (done) {
         tiles_done_ = 0;
         // While the view moves, one pass shows it; more would refine a view about to change.
-        if (renderer_->samples() >= wanted_.target_spp || interacting()) break;
+        if (refined() || interacting()) break;
       }
       if (allowed == 0) break;
     }
@@ -377,6 +376,16 @@ void ViewerApp::update_rates() {
   rate_hits_ = c.rays_hit;
 }
 
+bool ViewerApp::refined() const { return renderer_->samples() >= wanted_.target_spp || renderer_->all_converged(); }
+
+// Adaptive sampling at the state's threshold (0: off), from the scene's minimum (at most
+// the target) or else Cycles' default.
+void ViewerApp::set_adaptive(const ViewState& s) {
+  const int target = std::max(s.target_spp, 1);
+  renderer_->set_adaptive(adaptive_settings(s.noise_threshold, std::min(scene_.render.min_spp, target), target,
+                                            "noise threshold", "minimum spp"));
+}
+
 DisplaySettings ViewerApp::display_settings() const {
   // The spp view shows red at the most samples a pixel holds now (one more mid-pass).
   const int most = renderer_->samples() + (renderer_->next_tile() > 0 ? 1 : 0);
@@ -426,7 +435,7 @@ PanelInfo ViewerApp::panel_info() const {
   p.title = fmt::format("octrace: {}", options_.scene.filename().string());
   p.renderer = gl_.renderer;
   p.samples = renderer_->samples();
-  p.converged = renderer_->samples() >= wanted_.target_spp && divisor_ == 1;
+  p.converged = refined() && divisor_ == 1;
   p.width = renderer_->width();
   p.height = renderer_->height();
   p.full_width = full_width_;

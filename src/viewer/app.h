@@ -66,6 +66,8 @@ private:
   void update_rates();
   void draw();
   DisplaySettings display_settings() const;  // what the display pass shows now
+  bool refined() const;                      // the target spp reached, or every pixel converged
+  void set_adaptive(const ViewState& s);
   void screenshot();
   void build_missing_stats();
   PanelInfo panel_info() const;

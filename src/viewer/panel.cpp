@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <cfloat>
+#include <cmath>
 
 #include "viewer/object_edit.h"
 
@@ -56,6 +58,9 @@ void render_section(ViewState& w, PanelActions& actions) {
   if (ImGui::Combo("accelerator", &accel, kAccelNames.names.data(), 3)) w.accel = static_cast<AccelKind>(accel);
   ImGui::SliderInt("max depth", &w.max_depth, 0, 64, "%d", ImGuiSliderFlags_AlwaysClamp);
   if (ImGui::InputInt("target spp", &w.target_spp, 16, 256)) w.target_spp = std::clamp(w.target_spp, 1, 1 << 24);
+  if (ImGui::InputFloat("noise threshold", &w.noise_threshold, 0.001f, 0.01f, "%.4f"))
+    w.noise_threshold = std::isfinite(w.noise_threshold) ? std::clamp(w.noise_threshold, 0.0f, 1.0f) : 0.0f;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("adaptive sampling: pixels whose noise falls below this stop (0: off)");
   int curve = static_cast<int>(w.tonemap);
   if (ImGui::Combo("tone mapping", &curve, kToneMapNames.names.data(), 3)) w.tonemap = static_cast<ToneMap>(curve);
   ImGui::SliderFloat("exposure", &w.exposure, -10.0f, 10.0f, "%.2f EV", ImGuiSliderFlags_AlwaysClamp);

@@ -11,6 +11,7 @@ ViewState initial_state(const Scene& scene, AccelKind accel) {
   s.accel = accel;
   s.max_depth = scene.render.max_depth;
   s.target_spp = scene.render.spp;
+  s.noise_threshold = scene.render.noise_threshold;
   return s;
 }
 
@@ -40,6 +41,7 @@ StateChange compare(const ViewState& shown, const ViewState& wanted) {
   }
   c.accel = shown.accel != wanted.accel;
   c.max_depth = shown.max_depth != wanted.max_depth;
+  c.adaptive = shown.noise_threshold != wanted.noise_threshold;
   c.display = shown.tonemap != wanted.tonemap || shown.exposure != wanted.exposure ||
               shown.selected != wanted.selected || shown.spp_view != wanted.spp_view;
   c.target_spp = shown.target_spp != wanted.target_spp;

@@ -26,7 +26,8 @@ struct ViewState {
   ToneMap tonemap = ToneMap::Clamp;
   float exposure = 0.0f;  // EV stops
   std::uint32_t selected = OT_NO_OBJECT;
-  bool spp_view = false;  // show each pixel's sample count instead of its colour
+  bool spp_view = false;         // show each pixel's sample count instead of its colour
+  float noise_threshold = 0.0f;  // adaptive sampling (render/adaptive.h); 0: off
 };
 
 // The state a freshly loaded scene shows.
@@ -37,12 +38,13 @@ struct StateChange {
   bool materials = false;          // Renderer::materials_changed
   bool accel = false;              // Renderer::set_accel
   bool max_depth = false;          // Renderer::set_max_depth
+  bool adaptive = false;           // the noise threshold: Renderer::set_adaptive
   std::vector<std::size_t> moved;  // objects with a new transform: Scene::set_transform + Renderer::object_moved
   bool display = false;            // tone mapping, exposure, selection or the spp view: only the display pass changes
   bool target_spp = false;         // refine further, or stop sooner: the samples stay valid
 
   // Whether the samples so far no longer show the wanted state.
-  bool resets() const { return camera || materials || accel || max_depth || !moved.empty(); }
+  bool resets() const { return camera || materials || accel || max_depth || adaptive || !moved.empty(); }
   bool any() const { return resets() || display || target_spp; }
 };
 
