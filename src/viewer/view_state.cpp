@@ -13,6 +13,7 @@ ViewState initial_state(const Scene& scene, AccelKind accel) {
   s.accel = accel;
   s.max_depth = scene.render.max_depth;
   s.target_spp = scene.render.spp;
+  s.noise_threshold = scene.render.noise_threshold;
   return s;
 }
 
@@ -55,6 +56,7 @@ StateChange compare(const ViewState& shown, const ViewState& wanted) {
   c.environment = shown.env_intensity != wanted.env_intensity || shown.env_rotate_deg != wanted.env_rotate_deg;
   c.accel = shown.accel != wanted.accel;
   c.max_depth = shown.max_depth != wanted.max_depth;
+  c.adaptive = shown.noise_threshold != wanted.noise_threshold;
   c.display = shown.tonemap != wanted.tonemap || shown.exposure != wanted.exposure ||
               shown.selected != wanted.selected || shown.spp_view != wanted.spp_view;
   c.target_spp = shown.target_spp != wanted.target_spp;
