@@ -47,9 +47,7 @@ struct StateChange {
   bool target_spp = false;         // refine further, or stop sooner: the samples stay valid
 
   // Whether the samples so far no longer show the wanted state.
-  bool resets() const {
-    return camera || materials || environment || accel || max_depth || adaptive || !moved.empty();
-  }
+  bool resets() const { return camera || materials || environment || accel || max_depth || adaptive || !moved.empty(); }
   bool any() const { return resets() || display || target_spp; }
 };
 
