@@ -50,6 +50,12 @@ uniform uint u_list_offset;
 uniform uint u_list_count;
 
 #define OT_RR_START_DEPTH 3u
+// Camera rays start as cones of zero width: the jittered positions of a pixel's samples
+// already average the texture over the pixel (as Cycles, which samples full-resolution
+// textures, does). A cone of a whole pixel's angle (params.pixel_spread) would blur by a
+// texel's width on top of that: on DamagedHelmet beside Cycles, -18.3 dB with it, -20.6 dB
+// with a quarter of it, -23.6 dB without (docs/fidelity). Bounces widen the cone.
+#define OT_CAMERA_CONE_SPREAD 0.0f
 // The most cut-outs (alpha MASK / BLEND) one ray passes before it counts as blocked.
 #define OT_ALPHA_PASSES 16u
 
@@ -301,7 +307,7 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOU
   float prev_pdf = 0.0f;
   bool prev_specular = true;
   vec3 prev_p = o;
-  Cone cone = Cone(0.0f, params.pixel_spread);
+  Cone cone = Cone(0.0f, OT_CAMERA_CONE_SPREAD);
   bool finished = false;
   first_object = OT_NO_OBJECT;
   for (uint depth = 0u; !finished; ++depth) {
