@@ -184,38 +184,39 @@ std::filesystem::path aov_file(const std::filesystem::path& out, Aov aov) {
   return f;
 }
 
-RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop, const ProgressFn& progress) {
-  const auto setup_start = Clock::now();
+namespace {
+
+std::filesystem::path checkpoint_path(const RenderJob& job) {
+  return job.checkpoint.empty() ? std::filesystem::path(job.out.string() + ".ckpt") : job.checkpoint;
+}
+
+// Refused now, not after hours of rendering. The checkpoint may be the one resumed from
+// (continued in place); then the resumed file is left out of the inputs, the checkpoint
+// output standing for it.
+void check_job_files(const RenderJob& job, const std::filesystem::path& ckpt) {
   if (!is_image_extension(job.out)) {
     throw Error(job.out.string(), "unknown image format (expected .png, .exr or .pfm)");
   }
-  const std::filesystem::path ckpt =
-      job.checkpoint.empty() ? std::filesystem::path(job.out.string() + ".ckpt") : job.checkpoint;
-  // Refused now, not after hours of rendering. The checkpoint may be the one resumed from
-  // (continued in place); then the resumed file is left out of the inputs, the checkpoint
-  // output standing for it.
   std::vector<FileRole> inputs = {{"the scene file", job.scene}};
   std::error_code ec;
   if (!job.resume.empty() && !std::filesystem::equivalent(job.resume, ckpt, ec))
     inputs.push_back({"the checkpoint resumed from", job.resume});
   check_outputs(output_roles(job, ckpt), inputs);
-  const std::string text = read_scene_text(job.scene);
-  Scene scene = parse_scene(text, job.scene);
-  const std::uint64_t scene_hash = hash_scene(text, scene);
-  apply_overrides(job, scene);
-  if (scene.objects.empty())
-    warn(fmt::format("{}: the scene has no objects; the image shows only the background", job.scene.string()));
-  const AdaptiveSampling adaptive = job_adaptive(job, scene.render);
-  std::optional<Checkpoint> resumed;
-  if (!job.resume.empty()) resumed = load_resume(job, scene, scene_hash, adaptive);
+}
 
-  gpu::HeadlessContext context(job.debug_gl);
+RendererOptions renderer_options(const RenderJob& job) {
   RendererOptions options;
   options.accel = job.accel;
   options.accel_params = job.accel_params;
   options.tile = job.tile;
   options.sampler = job.sampler;
-  Renderer renderer(context.info(), scene, options);
+  return options;
+}
+
+// The renderer's sample range, adaptive state and the resumed samples; the seconds the
+// resumed checkpoint had rendered.
+double start_renderer(Renderer& renderer, const RenderJob& job, const AdaptiveSampling& adaptive,
+                      const std::optional<Checkpoint>& resumed) {
   renderer.set_first_sample(job.first_sample);
   if (adaptive.on()) renderer.set_adaptive(adaptive);
   if (renderer.gpu_scene().degenerate > 0) {
@@ -231,16 +232,24 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   }
   renderer.prepare();
   glFinish();
+  return resumed_seconds;
+}
 
+RenderReport setup_report(const Renderer& renderer, const Scene& scene, const gpu::GlInfo& gl, double setup_seconds) {
   RenderReport report;
-  report.setup_seconds = seconds_since(setup_start);
+  report.setup_seconds = setup_seconds;
   report.width = scene.render.width;
   report.height = scene.render.height;
-  report.renderer = context.info().renderer;
+  report.renderer = gl.renderer;
   report.triangles = renderer.gpu_scene().triangles.size();
   report.spheres = renderer.gpu_scene().spheres.size();
   report.accel = renderer.accel_stats();
+  return report;
+}
 
+// Passes until the samples are done, every pixel has stopped, or `stop`.
+void render_passes(Renderer& renderer, const Scene& scene, const RenderJob& job, const std::atomic<bool>& stop,
+                   const ProgressFn& progress, double resumed_seconds, RenderReport& report) {
   const auto start = Clock::now();
   while (renderer.samples() < scene.render.spp && !renderer.all_converged() && !stop.load()) {
     renderer.render_pass();
@@ -257,16 +266,9 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
   report.sampler = job.sampler;
   report.counters = renderer.counters();
   report.gpu_bytes = renderer.gpu_bytes();
-  // Stopped before the first sample of a fresh render: nothing to keep, and earlier
-  // outputs at these paths are left as they were.
-  report.wrote_outputs = report.spp > 0 || resumed.has_value();
-  if (!report.wrote_outputs) return report;
+}
 
-  write_outputs({[&] { write_checkpoint(ckpt, snapshot(renderer, scene, scene_hash, report.seconds)); },
-                 [&] { write_image_and_aovs(job, renderer); },
-                 [&] {
-                   if (!job.stats.empty()) write_stats_json(job.stats, report);
-                 }});
+void warn_about_result(const RenderJob& job, const Scene& scene, const RenderReport& report) {
   if (report.counters.bad_samples > 0) {
     warn(fmt::format("dropped {} NaN or infinite samples", report.counters.bad_samples));
   }
@@ -274,6 +276,39 @@ RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop,
     warn(fmt::format("{}: no ray hit anything ({} rays traced); is the camera looking at the scene?",
                      job.scene.string(), report.counters.rays));
   }
+}
+
+}  // namespace
+
+RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop, const ProgressFn& progress) {
+  const auto setup_start = Clock::now();
+  const std::filesystem::path ckpt = checkpoint_path(job);
+  check_job_files(job, ckpt);
+  const std::string text = read_scene_text(job.scene);
+  Scene scene = parse_scene(text, job.scene);
+  const std::uint64_t scene_hash = hash_scene(text, scene);
+  apply_overrides(job, scene);
+  if (scene.objects.empty())
+    warn(fmt::format("{}: the scene has no objects; the image shows only the background", job.scene.string()));
+  const AdaptiveSampling adaptive = job_adaptive(job, scene.render);
+  std::optional<Checkpoint> resumed;
+  if (!job.resume.empty()) resumed = load_resume(job, scene, scene_hash, adaptive);
+
+  gpu::HeadlessContext context(job.debug_gl);
+  Renderer renderer(context.info(), scene, renderer_options(job));
+  const double resumed_seconds = start_renderer(renderer, job, adaptive, resumed);
+  RenderReport report = setup_report(renderer, scene, context.info(), seconds_since(setup_start));
+  render_passes(renderer, scene, job, stop, progress, resumed_seconds, report);
+  // Stopped before the first sample of a fresh render: nothing to keep, and earlier
+  // outputs at these paths are left as they were.
+  report.wrote_outputs = report.spp > 0 || resumed.has_value();
+  if (!report.wrote_outputs) return report;
+  write_outputs({[&] { write_checkpoint(ckpt, snapshot(renderer, scene, scene_hash, report.seconds)); },
+                 [&] { write_image_and_aovs(job, renderer); },
+                 [&] {
+                   if (!job.stats.empty()) write_stats_json(job.stats, report);
+                 }});
+  warn_about_result(job, scene, report);
   return report;
 }
 
