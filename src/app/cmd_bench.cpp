@@ -246,10 +246,8 @@ int run_cycles_command(const CLI::App& c, const BenchFlags& f) {
   return stop.load() ? 130 : 0;
 }
 
-}  // namespace
-
-std::function<int()> add_bench_command(CLI::App& c) {
-  auto f = std::make_shared<BenchFlags>();
+// The table's flags: what is measured and how long.
+void add_table_flags(CLI::App& c, BenchFlags* f) {
   c.add_flag("--quick", f->quick, "Small image, few samples, short budgets: the whole benchmark in minutes");
   c.add_option("--spp", f->spp, "Samples per pixel of each run (default 1000, the thesis's)")
       ->check(CLI::Range(1, 1 << 24));
@@ -274,6 +272,10 @@ std::function<int()> add_bench_command(CLI::App& c) {
   c.add_flag("--no-cpu-raycast", f->no_cpu_raycast,
              "Leave out ray casting on one CPU thread (the traversal's C++ mirror)");
   c.add_flag("--no-plots", f->no_plots, "Write no PNG plots (they need python3-matplotlib)");
+}
+
+// The octree sweep's flags, and the table's and sweep's rounds.
+void add_sweep_flags(CLI::App& c, BenchFlags* f) {
   c.add_option("--scene-dir", f->scene_dir, "Folder of the thesis's scene files (default: found)");
   c.add_flag("--sweep-octree", f->sweep, "Measure the octree's leaf and depth limits instead");
   c.add_option("--leaf-sizes", f->leaf_sizes, "Sweep: leaf limits (default 4,8,16,32,64)")
@@ -286,6 +288,10 @@ std::function<int()> add_bench_command(CLI::App& c) {
        "--rounds", f->rounds,
        "Times the table (or the sweep's grid) is measured; each run keeps its fastest (default: 1, the sweep 2)")
       ->check(CLI::Range(1, 100));
+}
+
+// --cycles and its flags.
+void add_cycles_flags(CLI::App& c, BenchFlags* f) {
   c.add_flag("--cycles", f->cycles,
              "Compare octrace with Blender Cycles instead (needs blender; --scenes, --size, --quick apply)");
   c.add_option("--cycles-spp", f->cycles_spp, "--cycles: samples per pixel compared (default 64,256)")
@@ -296,6 +302,36 @@ std::function<int()> add_bench_command(CLI::App& c) {
   c.add_option("--cycles-threads", f->threads, "--cycles: Cycles' CPU threads (default: every core)")
       ->check(CLI::Range(1, 1024));
   c.add_option("--sampler", f->sampler, "--cycles: octrace's sampler, sobol or independent")->capture_default_str();
+}
+
+// The table's run (the default): measured, plotted, written, and refused if it measured nothing.
+int run_table_command(const BenchFlags& flags) {
+  const bench::BenchOptions o = bench_options(flags);
+  const std::string python = o.plots ? bench::find_plot_python() : "";
+  const std::atomic<bool>& stop = install_stop_handlers();
+  BenchBar bar(!flags.quiet);
+  bench::BenchResults r = bench::run_bench(o, stop, [&](const bench::BenchProgress& p) { bar.update(p); });
+  bar.finish();
+  if (o.plots) {
+    for (const auto& png : bench::draw_plots(o.out, python)) std::fprintf(stderr, "bench: wrote %s\n", png.c_str());
+  }
+  if (!flags.quiet) std::printf("%s", bench::bench_markdown(r).c_str());
+  // Its reports are written, but a bench that measured nothing failed.
+  if (const std::string why = bench::nothing_measured(r); !why.empty() && !stop.load())
+    throw Error(
+        fmt::format("bench measured no scene (its reports are in {}); the first failure: {}", o.out.string(), why));
+  std::fprintf(stderr, "bench: wrote %s/{bench.json,table.md,runs.csv,raycast.csv,scaling.csv} in %s\n",
+               o.out.string().c_str(), format_duration(r.wall_seconds).c_str());
+  return stop.load() ? 130 : 0;
+}
+
+}  // namespace
+
+std::function<int()> add_bench_command(CLI::App& c) {
+  auto f = std::make_shared<BenchFlags>();
+  add_table_flags(c, f.get());
+  add_sweep_flags(c, f.get());
+  add_cycles_flags(c, f.get());
   c.add_flag("--quiet,-q", f->quiet, "No progress and no table on the terminal");
   add_accel_flags(c, f->accel_flags);
   return [f, &c] {
@@ -313,23 +349,7 @@ std::function<int()> add_bench_command(CLI::App& c) {
     for (const char* n : {"--leaf-sizes", "--depths"}) {
       if (c.count(n) > 0) throw Error(fmt::format("{} needs --sweep-octree", n));
     }
-    const bench::BenchOptions o = bench_options(*f);
-    const std::string python = o.plots ? bench::find_plot_python() : "";
-    const std::atomic<bool>& stop = install_stop_handlers();
-    BenchBar bar(!f->quiet);
-    bench::BenchResults r = bench::run_bench(o, stop, [&](const bench::BenchProgress& p) { bar.update(p); });
-    bar.finish();
-    if (o.plots) {
-      for (const auto& png : bench::draw_plots(o.out, python)) std::fprintf(stderr, "bench: wrote %s\n", png.c_str());
-    }
-    if (!f->quiet) std::printf("%s", bench::bench_markdown(r).c_str());
-    // Its reports are written, but a bench that measured nothing failed.
-    if (const std::string why = bench::nothing_measured(r); !why.empty() && !stop.load())
-      throw Error(
-          fmt::format("bench measured no scene (its reports are in {}); the first failure: {}", o.out.string(), why));
-    std::fprintf(stderr, "bench: wrote %s/{bench.json,table.md,runs.csv,raycast.csv,scaling.csv} in %s\n",
-                 o.out.string().c_str(), format_duration(r.wall_seconds).c_str());
-    return stop.load() ? 130 : 0;
+    return run_table_command(*f);
   };
 }
 
