@@ -58,10 +58,10 @@ if(NOT OCTRACE_SANITIZE)
     gpu_fixture.cpp
     context_test.cpp
     layout_test.cpp
-    render_test.cpp
-    raycast_test.cpp
+    renderer_test.cpp
+    raycaster_test.cpp
     render_job_test.cpp
-    scale_test.cpp
+    million_triangles_test.cpp
     materials_gpu_test.cpp
     pathtrace_pbr_test.cpp
   )
@@ -124,12 +124,12 @@ endif()
 # and the whole viewer driven by real input events on a virtual X server.
 if(OCTRACE_BUILD_VIEWER)
   add_executable(octrace_viewer_tests
-    viewer_camera_test.cpp
-    viewer_state_test.cpp
+    viewer_orbit_camera_test.cpp
+    viewer_view_state_test.cpp
     viewer_picking_test.cpp
-    viewer_edit_test.cpp
-    viewer_budget_test.cpp
-    viewer_tonemap_test.cpp
+    viewer_object_edit_test.cpp
+    viewer_frame_budget_test.cpp
+    tonemap_test.cpp
     viewer_spp_view_test.cpp
     viewer_timer_ring_test.cpp
     viewer_tile_plan_test.cpp
