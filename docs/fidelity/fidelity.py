@@ -1,0 +1,404 @@
+#!/usr/bin/python3
+"""Render fidelity of octrace against Blender Cycles on glTF models, by the metric of
+Khronos' glTF Render Fidelity and <model-viewer> (fidelity_metric.py says how it is
+computed and where it comes from: pixelmatch's YIQ delta, RMS over the model's pixels /
+35215, 10 log10, pass at -22 dB or below).
+
+For each case (glTF sample models and a 5x5 grid of spheres over metallic x roughness,
+all under the studio HDRI, the camera framing the model from its glTF bounds) it writes
+octrace's scene file (docs/fidelity/scenes/CASE.json), renders it with octrace to EXR
+(with the depth AOV: the model's pixels) and with Cycles (cycles_gltf.py run by blender -b:
+Blender's glTF importer, the same camera, environment and path depth), converts both to
+8-bit sRGB (clamp, sRGB OETF, no exposure), and writes docs/fidelity/results.md and, per
+case, images/CASE.png (octrace left, Cycles right, each at half size) and
+images/CASE-diff.png (model-viewer's delta picture: red where they differ, grey outside
+the model).
+
+  docs/fidelity/fidelity.py [--cases LIST] [--size N] [--spp N] [--cycles-spp N] [--quick]
+      [--max-depth D] [--octrace PATH] [--blender PATH] [--cycles-threads T]
+      [--renderers octrace,cycles] [--work DIR] [--docs DIR] [--check-world] [--no-check-world]
+
+Before rendering it checks the environment's orientation (--check-world does only that):
+a test map with one colour per axis direction, seen by each renderer along -z, +x, +y and,
+with rotate_deg 90, along -z again, must give the colour octrace's convention puts there.
+--renderers cycles renders the Cycles half alone (its PNGs under --work) and writes no
+results. Errors are one line, "fidelity.py: error: ..."; the exit status is 1 on an error,
+2 when a case fails the -22 dB line, 0 when every case passes."""
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+import fidelity_metric as fm  # noqa: E402
+
+GLTF_DIR = os.path.join(ROOT, "assets", "models", "gltf")
+HDRI = os.path.join(ROOT, "assets", "models", "hdri", "studio.hdr")
+
+# name: (model file under assets/models/gltf, camera yaw about +y from +z, pitch, fov_y), degrees.
+MODELS = {
+    "DamagedHelmet": ("DamagedHelmet.glb", 0.0, 0.0, 30.0),
+    "ClearCoatTest": ("ClearCoat-glTF/ClearCoatTest.gltf", 0.0, 0.0, 30.0),
+    "TextureTransformTest": ("textureTransform/TextureTransformTest.gltf", 0.0, 0.0, 30.0),
+    "BoxTextured": ("BoxTextured.glb", 35.0, 25.0, 30.0),
+    "Duck": ("Duck.glb", 30.0, 15.0, 30.0),
+}
+GRID = "SphereGrid"
+CASES = list(MODELS) + [GRID]
+GRID_COLOR = [0.9, 0.55, 0.35]
+
+
+def fail(what):
+    print("fidelity.py: error: " + what, file=sys.stderr)
+    sys.exit(1)
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(prog="fidelity.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--cases", default=",".join(CASES), help="comma list of " + ", ".join(CASES))
+    p.add_argument("--size", type=int, default=512)
+    p.add_argument("--spp", type=int, default=256, help="octrace's samples per pixel")
+    p.add_argument("--cycles-spp", type=int, help="Cycles' samples per pixel (default: --spp)")
+    p.add_argument("--quick", action="store_true", help="128 px, 16 spp for both")
+    p.add_argument("--max-depth", type=int, default=8, help="octrace's max_depth; Cycles gets max_depth - 1 bounces")
+    p.add_argument("--octrace", default=os.path.join(ROOT, "build", "release", "src", "octrace"))
+    p.add_argument("--blender", default=os.environ.get("OCTRACE_BLENDER", "blender"))
+    p.add_argument("--cycles-threads", type=int, default=2)
+    p.add_argument("--distribution", choices=["MULTI_GGX", "GGX"], default="MULTI_GGX")
+    p.add_argument("--renderers", default="octrace,cycles")
+    p.add_argument("--work", default=os.path.join(ROOT, "build", "fidelity"))
+    p.add_argument("--docs", default=HERE, help="where scenes/, images/ and results.md go")
+    p.add_argument("--check-world", action="store_true", help="only check the environment's orientation")
+    p.add_argument("--no-check-world", action="store_true")
+    a = p.parse_args(argv)
+    if a.quick:
+        a.size, a.spp, a.cycles_spp = 128, 16, 16
+    a.cycles_spp = a.cycles_spp or a.spp
+    a.cases = [c for c in a.cases.split(",") if c]
+    a.renderers = [r for r in a.renderers.split(",") if r]
+    for c in a.cases:
+        if c not in CASES:
+            fail(f"--cases: unknown case {c} (expected {', '.join(CASES)})")
+    for r in a.renderers:
+        if r not in ("octrace", "cycles"):
+            fail(f"--renderers: unknown renderer {r} (expected octrace, cycles)")
+    if a.size < 8 or a.spp < 1 or a.cycles_spp < 1 or a.max_depth < 1:
+        fail("--size must be at least 8, --spp, --cycles-spp and --max-depth at least 1")
+    return a
+
+
+# --- glTF bounds and the camera -----------------------------------------------------------
+
+
+def load_gltf_json(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:4] == b"glTF":
+        size = int.from_bytes(data[12:16], "little")
+        return json.loads(data[20:20 + size])
+    return json.loads(data)
+
+
+def node_matrix(node):
+    if "matrix" in node:
+        return np.array(node["matrix"], dtype=np.float64).reshape(4, 4).T  # column-major
+    x, y, z, w = node.get("rotation", [0, 0, 0, 1])
+    r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    m = np.eye(4)
+    m[:3, :3] = r * np.array(node.get("scale", [1, 1, 1]))
+    m[:3, 3] = node.get("translation", [0, 0, 0])
+    return m
+
+
+def gltf_bounds(path):
+    """The box of every mesh's POSITION min/max corners through the node transforms."""
+    g = load_gltf_json(path)
+    scene = g["scenes"][g.get("scene", 0)]
+    points = []
+
+    def visit(index, parent):
+        node = g["nodes"][index]
+        m = parent @ node_matrix(node)
+        if "mesh" in node:
+            for prim in g["meshes"][node["mesh"]]["primitives"]:
+                acc = g["accessors"][prim["attributes"]["POSITION"]]
+                lo, hi = acc["min"], acc["max"]
+                for c in range(8):
+                    corner = [hi[k] if c >> k & 1 else lo[k] for k in range(3)] + [1.0]
+                    points.append((m @ np.array(corner))[:3])
+        for child in node.get("children", []):
+            visit(child, m)
+
+    for index in scene["nodes"]:
+        visit(index, np.eye(4))
+    if not points:
+        fail(f"{path}: no mesh in the default scene")
+    points = np.array(points)
+    return points.min(axis=0), points.max(axis=0)
+
+
+def framing_camera(lo, hi, yaw_deg, pitch_deg, fov_deg):
+    """A camera looking at the box's centre from (yaw, pitch), the bounding sphere in view."""
+    centre = (lo + hi) / 2.0
+    radius = float(np.linalg.norm(hi - lo)) / 2.0
+    yaw, pitch = math.radians(yaw_deg), math.radians(pitch_deg)
+    direction = np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)])
+    distance = radius / math.sin(math.radians(fov_deg) / 2.0)
+    position = centre + distance * direction
+    return {"position": [round(float(v), 6) for v in position], "look_at": [round(float(v), 6) for v in centre],
+            "up": [0, 1, 0], "fov_y": fov_deg, "aperture_radius": 0.0, "focus_distance": 0.0}
+
+
+# --- scene files --------------------------------------------------------------------------
+
+
+def relative(path, scenes_dir):
+    return os.path.relpath(path, scenes_dir)
+
+
+def base_scene(camera, scenes_dir, size, spp, max_depth, rotate_deg=0.0, hdri=HDRI):
+    return {"camera": camera,
+            "render": {"width": size, "height": size, "spp": spp, "max_depth": max_depth, "seed": 0},
+            "environment": {"file": relative(hdri, scenes_dir), "intensity": 1.0, "rotate_deg": rotate_deg,
+                            "visible": True}}
+
+
+def model_scene(case, scenes_dir):
+    file, yaw, pitch, fov = MODELS[case]
+    path = os.path.join(GLTF_DIR, file)
+    if not os.path.exists(path):
+        fail(f"{path}: missing (run scripts/get-assets.sh)")
+    s = base_scene(framing_camera(*gltf_bounds(path), yaw, pitch, fov), scenes_dir, 512, 256, 8)
+    s["objects"] = [{"type": "mesh", "file": relative(path, scenes_dir),
+                     "transform": {"scale": [1, 1, 1], "rotate_deg": [0, 0, 0], "translate": [0, 0, 0]}}]
+    return s
+
+
+def grid_scene(scenes_dir):
+    """5x5 spheres of radius 0.4 a unit apart: metallic 0..1 left to right, roughness 0..1
+    bottom to top."""
+    lo, hi = np.array([-2.4, -2.4, -0.4]), np.array([2.4, 2.4, 0.4])
+    s = base_scene(framing_camera(lo, hi, 0.0, 0.0, 30.0), scenes_dir, 512, 256, 8)
+    s["materials"], s["objects"] = {}, []
+    for i in range(5):
+        for j in range(5):
+            name = f"metallic{i}_roughness{j}"
+            s["materials"][name] = {"type": "pbr", "base_color": GRID_COLOR, "metallic": i / 4.0,
+                                    "roughness": j / 4.0, "ior": 1.5, "transmission": 0.0, "clearcoat": 0.0,
+                                    "clearcoat_roughness": 0.0, "emission": [0, 0, 0], "emission_strength": 1.0}
+            s["objects"].append({"type": "sphere", "center": [i - 2.0, j - 2.0, 0.0], "radius": 0.4,
+                                 "material": name})
+    return s
+
+
+def write_scene(case, scenes_dir):
+    s = grid_scene(scenes_dir) if case == GRID else model_scene(case, scenes_dir)
+    path = os.path.join(scenes_dir, case + ".json")
+    with open(path, "w") as f:
+        json.dump(s, f, indent=2)
+        f.write("\n")
+    return path
+
+
+# --- the renderers ------------------------------------------------------------------------
+
+
+def run(cmd, what, log):
+    start = time.time()
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    with open(log, "w") as f:
+        f.write(" ".join(cmd) + "\n" + proc.stdout)
+    if proc.returncode != 0:
+        lines = [ln for ln in proc.stdout.splitlines() if "error" in ln.lower()] or proc.stdout.splitlines()[-1:]
+        fail(f"{what} failed (exit {proc.returncode}, log {log}): {lines[-1] if lines else ''}")
+    return proc.stdout, time.time() - start
+
+
+def render_octrace(a, scene, out, size, spp, max_depth):
+    stats = out + ".stats.json"
+    cmd = [a.octrace, "render", scene, "--out", out, "--spp", str(spp), "--width", str(size), "--height",
+           str(size), "--max-depth", str(max_depth), "--aov", "depth", "--stats", stats, "--quiet",
+           "--checkpoint", out + ".ckpt"]
+    _, wall = run(cmd, f"octrace on {scene}", out + ".log")
+    with open(stats) as f:
+        seconds = json.load(f).get("seconds", wall)
+    planes = fm.read_exr(out)
+    rgb = fm.exr_layer(planes, out, [""])
+    depth = planes.get("depth.Z")
+    if depth is None:
+        fail(f"{out}: no depth.Z layer (octrace --aov depth)")
+    return rgb, depth > 0.0, seconds
+
+
+def render_cycles(a, scene, out, size, spp, max_depth):
+    cmd = [a.blender, "-b", "--factory-startup", "-P", os.path.join(HERE, "cycles_gltf.py"), "--", scene, out,
+           "--spp", str(spp), "--width", str(size), "--height", str(size), "--max-depth", str(max_depth),
+           "--threads", str(a.cycles_threads), "--distribution", a.distribution]
+    log, wall = run(cmd, f"Cycles on {scene}", out + ".log")
+    m = re.search(r"cycles_seconds: ([0-9.]+)", log)
+    planes = fm.read_exr(out)
+    combined = fm.exr_layer(planes, out, ["ViewLayer.Combined."], "RGBA")
+    env = fm.exr_layer(planes, out, ["ViewLayer.Env."])
+    return combined[..., :3] + env, combined[..., 3] > 0.0, float(m.group(1)) if m else wall
+
+
+RENDER = {"octrace": render_octrace, "cycles": render_cycles}
+
+
+# --- the environment's orientation --------------------------------------------------------
+
+# The colour the test map has around each axis direction (octrace's coordinates, y up).
+AXIS_COLORS = {"+x": (1, 0, 0), "-x": (0, 1, 1), "+y": (0, 1, 0), "-y": (1, 0, 1), "+z": (0, 0, 1), "-z": (1, 1, 0)}
+AXES = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0), "+z": (0, 0, 1), "-z": (0, 0, -1)}
+# (view direction, rotate_deg, the axis whose colour must be seen): rotate_deg 90 turns the
+# map counter-clockwise seen from above, taking what was at +x to -z.
+WORLD_VIEWS = [("-z", 0.0, "-z"), ("+x", 0.0, "+x"), ("+y", 0.0, "+y"), ("-z", 90.0, "+x")]
+
+
+def axis_map(width=256):
+    """An equirectangular map in octrace's convention, each texel the colour of the axis
+    nearest its direction: u = 0.5 + atan2(d.x, -d.z) / 2pi, v = acos(d.y) / pi."""
+    height = width // 2
+    u = (np.arange(width) + 0.5) / width
+    v = (np.arange(height) + 0.5) / height
+    phi, theta = np.meshgrid((u - 0.5) * 2.0 * np.pi, v * np.pi)
+    d = np.stack([np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi)], axis=-1)
+    names = list(AXES)
+    axes = np.array([AXES[n] for n in names], dtype=np.float64)
+    nearest = np.argmax(d @ axes.T, axis=-1)
+    return np.array([AXIS_COLORS[n] for n in names], dtype=np.float64)[nearest]
+
+
+def world_scene(view, rotate_deg, hdri, scenes_dir):
+    forward = np.array(AXES[view], dtype=np.float64)
+    up = [0, 0, -1] if view in ("+y", "-y") else [0, 1, 0]
+    camera = {"position": [0, 0, 0], "look_at": [float(v) for v in forward], "up": up, "fov_y": 10.0,
+              "aperture_radius": 0.0, "focus_distance": 0.0}
+    s = base_scene(camera, scenes_dir, 8, 16, 1, rotate_deg, hdri)
+    s["materials"] = {"grey": {"type": "pbr", "base_color": [0.5, 0.5, 0.5], "metallic": 0.0, "roughness": 1.0}}
+    # Out of sight behind the camera: a scene with nothing in it is refused or warned about.
+    s["objects"] = [{"type": "sphere", "center": [float(v) for v in -10.0 * forward], "radius": 0.1,
+                     "material": "grey"}]
+    return s
+
+
+def check_world(a):
+    folder = os.path.join(a.work, "world")
+    os.makedirs(folder, exist_ok=True)
+    hdri = os.path.join(folder, "axes.hdr")
+    fm.write_hdr(hdri, axis_map())
+    problems = []
+    for view, rotate_deg, expect in WORLD_VIEWS:
+        scene = os.path.join(folder, f"view{view}_rot{int(rotate_deg)}.json")
+        with open(scene, "w") as f:
+            json.dump(world_scene(view, rotate_deg, hdri, folder), f, indent=2)
+        for r in a.renderers:
+            rgb, _, _ = RENDER[r](a, scene, scene[:-5] + f".{r}.exr", 8, 16, 1)
+            seen = rgb.reshape(-1, 3).mean(axis=0)
+            if np.abs(seen - np.array(AXIS_COLORS[expect])).max() > 0.05:
+                problems.append(f"{r} looking along {view} with rotate_deg {rotate_deg:g} sees "
+                                f"{np.round(seen, 3).tolist()}, not {expect}'s {list(AXIS_COLORS[expect])}")
+    if problems:
+        fail("environment orientation: " + "; ".join(problems))
+    print(f"fidelity: environment orientation agrees ({', '.join(a.renderers)}; "
+          f"{len(WORLD_VIEWS)} views of the axis map)")
+
+
+# --- comparison and report ----------------------------------------------------------------
+
+
+def half(img):
+    h, w = img.shape[0] // 2 * 2, img.shape[1] // 2 * 2
+    x = img[:h, :w].astype(np.float64)
+    return np.round((x[0::2, 0::2] + x[1::2, 0::2] + x[0::2, 1::2] + x[1::2, 1::2]) / 4.0).astype(np.uint8)
+
+
+def compare(case, renders, images_dir):
+    (o_rgb, o_mask, o_s), (c_rgb, c_mask, c_s) = renders["octrace"], renders["cycles"]
+    o8, c8 = fm.opaque_rgba(fm.srgb8(o_rgb)), fm.opaque_rgba(fm.srgb8(c_rgb))
+    mask = o_mask | c_mask
+    db = fm.fidelity_db(o8, c8, mask)
+    fm.write_png(os.path.join(images_dir, case + ".png"),
+                 np.concatenate([half(o8[..., :3]), half(c8[..., :3])], axis=1))
+    fm.write_png(os.path.join(images_dir, case + "-diff.png"), fm.difference_image(o8, c8, mask))
+    return {"case": case, "db": db, "pass": fm.passes(db), "octrace_s": o_s, "cycles_s": c_s,
+            "model_share": float(mask.mean()), "mask_agreement": float((o_mask == c_mask).mean())}
+
+
+def write_results(a, rows, path):
+    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    lines = ["# Render fidelity: octrace beside Blender Cycles", "",
+             "Written by `docs/fidelity/fidelity.py` (how it renders and measures: its head comment and",
+             "`fidelity_metric.py`'s). The metric is Khronos' glTF Render Fidelity's and <model-viewer>'s:",
+             "pixelmatch's YIQ colour delta per pixel of the 8-bit sRGB images, its RMS over the model's",
+             "pixels (where either renderer's camera rays hit the model) divided by 35215, in dB",
+             "(10 log10); a case passes at -22 dB or below.", "",
+             f"Run on {when}, {platform.node()} ({os.cpu_count()} cores): {a.size}x{a.size} px, octrace "
+             f"{a.spp} spp, Cycles {a.cycles_spp} spp ({a.cycles_threads} threads, {a.distribution}), "
+             f"octrace max_depth {a.max_depth} = Cycles {a.max_depth - 1} bounces, studio HDRI.", "",
+             "    docs/fidelity/fidelity.py " + " ".join(sys.argv[1:]), "",
+             "| case | dB | result | octrace s | Cycles s | spp (octrace / Cycles) | model pixels |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {r['octrace_s']:.1f} | "
+                     f"{r['cycles_s']:.1f} | {a.spp} / {a.cycles_spp} | {100 * r['model_share']:.1f} % |")
+    lines += ["", "Per case, `images/CASE.png` is octrace (left) beside Cycles (right) at half size and",
+              "`images/CASE-diff.png` the delta: white where equal, red by the delta relative to the case's",
+              "largest, grey outside the model's pixels.", ""]
+    for r in rows:
+        lines += [f"### {r['case']}", "", f"![{r['case']}: octrace, Cycles](images/{r['case']}.png) "
+                  f"![{r['case']}: difference](images/{r['case']}-diff.png)", ""]
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+
+
+def render_case(a, case, scene):
+    renders = {}
+    for r in a.renderers:
+        spp = a.spp if r == "octrace" else a.cycles_spp
+        out = os.path.join(a.work, f"{case}.{r}.exr")
+        print(f"fidelity: {case}: {r}, {a.size} px, {spp} spp", flush=True)
+        renders[r] = RENDER[r](a, scene, out, a.size, spp, a.max_depth)
+        rgb, mask, seconds = renders[r]
+        fm.write_png(os.path.join(a.work, f"{case}.{r}.png"), fm.srgb8(rgb))
+        print(f"fidelity: {case}: {r} took {seconds:.1f} s, model in {100 * mask.mean():.1f} % of the pixels",
+              flush=True)
+    return renders
+
+
+def main(argv=None):
+    a = parse_args(argv)
+    scenes_dir, images_dir = os.path.join(a.docs, "scenes"), os.path.join(a.docs, "images")
+    for d in (a.work, scenes_dir, images_dir):
+        os.makedirs(d, exist_ok=True)
+    if not a.no_check_world or a.check_world:
+        check_world(a)
+    if a.check_world:
+        return 0
+    rows = []
+    for case in a.cases:
+        renders = render_case(a, case, write_scene(case, scenes_dir))
+        if len(renders) == 2:
+            rows.append(compare(case, renders, images_dir))
+            r = rows[-1]
+            print(f"fidelity: {case}: {r['db']:.2f} dB ({'pass' if r['pass'] else 'FAIL'})", flush=True)
+    if rows:
+        write_results(a, rows, os.path.join(a.docs, "results.md"))
+        print(f"fidelity: wrote {os.path.join(a.docs, 'results.md')}")
+    return 0 if all(r["pass"] for r in rows) else 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
