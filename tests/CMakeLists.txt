@@ -94,6 +94,7 @@ if(NOT OCTRACE_SANITIZE)
   add_test(NAME deploy.recipes COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}
                                        /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py)
   set_tests_properties(deploy.recipes PROPERTIES LABELS cpu)
+  add_test(NAME fidelity.metric COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fidelity_metric_test.py)
 
   # get-assets.sh's web path against a local HTTP server.
   add_test(NAME assets.web_path COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}

@@ -63,6 +63,10 @@ def fail(what):
     sys.exit(1)
 
 
+class RenderFailed(Exception):
+    """A renderer that exited non-zero or wrote no usable image: one line saying why."""
+
+
 def parse_args(argv=None):
     p = argparse.ArgumentParser(prog="fidelity.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--cases", default=",".join(CASES), help="comma list of " + ", ".join(CASES))
@@ -149,14 +153,21 @@ def gltf_bounds(path):
     return points.min(axis=0), points.max(axis=0)
 
 
-def framing_camera(lo, hi, yaw_deg, pitch_deg, fov_deg):
-    """A camera looking at the box's centre from (yaw, pitch), the bounding sphere in view."""
+def framing_camera(lo, hi, yaw_deg, pitch_deg, fov_deg, margin=0.9):
+    """A camera looking at the box's centre from (yaw, pitch), as close as keeps every
+    corner of the box within `margin` of the half field of view (a square image)."""
     centre = (lo + hi) / 2.0
-    radius = float(np.linalg.norm(hi - lo)) / 2.0
     yaw, pitch = math.radians(yaw_deg), math.radians(pitch_deg)
-    direction = np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)])
-    distance = radius / math.sin(math.radians(fov_deg) / 2.0)
-    position = centre + distance * direction
+    back = np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)])
+    right = np.cross(np.array([0.0, 1.0, 0.0]), back)
+    right /= np.linalg.norm(right)
+    up = np.cross(back, right)
+    t = math.tan(math.radians(fov_deg) / 2.0) * margin
+    distance = 0.0
+    for c in range(8):
+        p = np.array([hi[k] if c >> k & 1 else lo[k] for k in range(3)]) - centre
+        distance = max(distance, float(p @ back) + max(abs(float(p @ right)), abs(float(p @ up))) / t)
+    position = centre + distance * back
     return {"position": [round(float(v), 6) for v in position], "look_at": [round(float(v), 6) for v in centre],
             "up": [0, 1, 0], "fov_y": fov_deg, "aperture_radius": 0.0, "focus_distance": 0.0}
 
@@ -222,7 +233,7 @@ def run(cmd, what, log):
         f.write(" ".join(cmd) + "\n" + proc.stdout)
     if proc.returncode != 0:
         lines = [ln for ln in proc.stdout.splitlines() if "error" in ln.lower()] or proc.stdout.splitlines()[-1:]
-        fail(f"{what} failed (exit {proc.returncode}, log {log}): {lines[-1] if lines else ''}")
+        raise RenderFailed(f"{what} failed (exit {proc.returncode}, log {log}): {lines[-1] if lines else ''}")
     return proc.stdout, time.time() - start
 
 
@@ -234,11 +245,11 @@ def render_octrace(a, scene, out, size, spp, max_depth):
     _, wall = run(cmd, f"octrace on {scene}", out + ".log")
     with open(stats) as f:
         seconds = json.load(f).get("seconds", wall)
-    planes = fm.read_exr(out)
+    planes = read_exr(out)
     rgb = fm.exr_layer(planes, out, [""])
     depth = planes.get("depth.Z")
     if depth is None:
-        fail(f"{out}: no depth.Z layer (octrace --aov depth)")
+        raise RenderFailed(f"{out}: no depth.Z layer (octrace --aov depth)")
     return rgb, depth > 0.0, seconds
 
 
@@ -248,10 +259,17 @@ def render_cycles(a, scene, out, size, spp, max_depth):
            "--threads", str(a.cycles_threads), "--distribution", a.distribution]
     log, wall = run(cmd, f"Cycles on {scene}", out + ".log")
     m = re.search(r"cycles_seconds: ([0-9.]+)", log)
-    planes = fm.read_exr(out)
+    planes = read_exr(out)
     combined = fm.exr_layer(planes, out, ["ViewLayer.Combined."], "RGBA")
     env = fm.exr_layer(planes, out, ["ViewLayer.Env."])
     return combined[..., :3] + env, combined[..., 3] > 0.0, float(m.group(1)) if m else wall
+
+
+def read_exr(path):
+    try:
+        return fm.read_exr(path)
+    except (OSError, fm.FidelityError) as e:
+        raise RenderFailed(str(e)) from e
 
 
 RENDER = {"octrace": render_octrace, "cycles": render_cycles}
@@ -305,7 +323,10 @@ def check_world(a):
         with open(scene, "w") as f:
             json.dump(world_scene(view, rotate_deg, hdri, folder), f, indent=2)
         for r in a.renderers:
-            rgb, _, _ = RENDER[r](a, scene, scene[:-5] + f".{r}.exr", 8, 16, 1)
+            try:
+                rgb, _, _ = RENDER[r](a, scene, scene[:-5] + f".{r}.exr", 8, 16, 1)
+            except RenderFailed as e:
+                fail(f"environment orientation: {e}")
             seen = rgb.reshape(-1, 3).mean(axis=0)
             if np.abs(seen - np.array(AXIS_COLORS[expect])).max() > 0.05:
                 problems.append(f"{r} looking along {view} with rotate_deg {rotate_deg:g} sees "
@@ -337,6 +358,19 @@ def compare(case, renders, images_dir):
             "model_share": float(mask.mean()), "mask_agreement": float((o_mask == c_mask).mean())}
 
 
+def seconds(r, key):
+    return f"{r[key]:.1f}" if key in r else "-"
+
+
+def result_line(a, r):
+    spp = f"{a.spp} / {a.cycles_spp}"
+    if "error" in r:
+        return (f"| {r['case']} | - | error: {r['error']} | {seconds(r, 'octrace_s')} | {seconds(r, 'cycles_s')} "
+                f"| {spp} | - |")
+    return (f"| {r['case']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {seconds(r, 'octrace_s')} | "
+            f"{seconds(r, 'cycles_s')} | {spp} | {100 * r['model_share']:.1f} % |")
+
+
 def write_results(a, rows, path):
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     lines = ["# Render fidelity: octrace beside Blender Cycles", "",
@@ -352,12 +386,11 @@ def write_results(a, rows, path):
              "| case | dB | result | octrace s | Cycles s | spp (octrace / Cycles) | model pixels |",
              "|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['case']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {r['octrace_s']:.1f} | "
-                     f"{r['cycles_s']:.1f} | {a.spp} / {a.cycles_spp} | {100 * r['model_share']:.1f} % |")
+        lines.append(result_line(a, r))
     lines += ["", "Per case, `images/CASE.png` is octrace (left) beside Cycles (right) at half size and",
               "`images/CASE-diff.png` the delta: white where equal, red by the delta relative to the case's",
               "largest, grey outside the model's pixels.", ""]
-    for r in rows:
+    for r in [r for r in rows if "error" not in r]:
         lines += [f"### {r['case']}", "", f"![{r['case']}: octrace, Cycles](images/{r['case']}.png) "
                   f"![{r['case']}: difference](images/{r['case']}-diff.png)", ""]
     with open(path, "w") as f:
@@ -365,17 +398,23 @@ def write_results(a, rows, path):
 
 
 def render_case(a, case, scene):
-    renders = {}
+    """{renderer: (rgb, mask, seconds)} and {renderer: the line saying why it failed}."""
+    renders, errors = {}, {}
     for r in a.renderers:
         spp = a.spp if r == "octrace" else a.cycles_spp
         out = os.path.join(a.work, f"{case}.{r}.exr")
         print(f"fidelity: {case}: {r}, {a.size} px, {spp} spp", flush=True)
-        renders[r] = RENDER[r](a, scene, out, a.size, spp, a.max_depth)
+        try:
+            renders[r] = RENDER[r](a, scene, out, a.size, spp, a.max_depth)
+        except RenderFailed as e:
+            errors[r] = str(e)
+            print(f"fidelity: {case}: {e}", file=sys.stderr, flush=True)
+            continue
         rgb, mask, seconds = renders[r]
         fm.write_png(os.path.join(a.work, f"{case}.{r}.png"), fm.srgb8(rgb))
         print(f"fidelity: {case}: {r} took {seconds:.1f} s, model in {100 * mask.mean():.1f} % of the pixels",
               flush=True)
-    return renders
+    return renders, errors
 
 
 def main(argv=None):
@@ -389,14 +428,19 @@ def main(argv=None):
         return 0
     rows = []
     for case in a.cases:
-        renders = render_case(a, case, write_scene(case, scenes_dir))
-        if len(renders) == 2:
+        renders, errors = render_case(a, case, write_scene(case, scenes_dir))
+        if errors:
+            rows.append({"case": case, "error": "; ".join(errors.values()),
+                         **{f"{r}_s": renders[r][2] for r in renders}})
+        elif len(renders) == 2:
             rows.append(compare(case, renders, images_dir))
-            r = rows[-1]
-            print(f"fidelity: {case}: {r['db']:.2f} dB ({'pass' if r['pass'] else 'FAIL'})", flush=True)
-    if rows:
+            print(f"fidelity: {case}: {rows[-1]['db']:.2f} dB ({'pass' if rows[-1]['pass'] else 'FAIL'})",
+                  flush=True)
+    if len(a.renderers) == 2 and rows:
         write_results(a, rows, os.path.join(a.docs, "results.md"))
         print(f"fidelity: wrote {os.path.join(a.docs, 'results.md')}")
+    if any("error" in r for r in rows):
+        return 1
     return 0 if all(r["pass"] for r in rows) else 2
 
 
