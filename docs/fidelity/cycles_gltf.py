@@ -3,7 +3,7 @@
 #
 #   blender -b --factory-startup -P cycles_gltf.py -- SCENE.json OUT.exr
 #           [--spp N] [--width W] [--height H] [--max-depth D] [--seed S] [--threads T]
-#           [--distribution MULTI_GGX|GGX]
+#           [--distribution MULTI_GGX|GGX] [--expect-bounds x0,y0,z0,x1,y1,z1]
 #
 # The render settings are those of src/bench/cycles_scene.py, which documents and tests
 # their equivalence with octrace: CPU, box pixel filter of 1 px, no clamping, no adaptive
@@ -30,6 +30,8 @@
 # gets --distribution (default MULTI_GGX: octrace's GGX compensates the energy lost to
 # multiple scattering, as Cycles' Multiscatter GGX does). Imported lights are removed.
 # Spheres are fine smooth UV spheres, as in cycles_scene.py. Anything else is refused.
+# --expect-bounds fails the render unless the imported meshes' vertices span that box
+# (fidelity.py passes the box of the glTF accessors' bounds, in octrace's coordinates).
 # It prints one line "cycles_seconds: S", the render's wall time (scene set-up excluded).
 import argparse
 import json
@@ -64,6 +66,7 @@ def parse_args():
     for name in ("spp", "width", "height", "max_depth", "seed", "threads"):
         p.add_argument("--" + name.replace("_", "-"), type=int)
     p.add_argument("--distribution", choices=["MULTI_GGX", "GGX"], default="MULTI_GGX")
+    p.add_argument("--expect-bounds", help="x0,y0,z0,x1,y1,z1: the box the imported meshes must fill")
     return p.parse_args(argv)
 
 
@@ -219,6 +222,8 @@ def add_gltf(scene_dir, i, o, materials):
     for obj in [obj for obj in new if obj.type == "LIGHT"]:
         bpy.data.objects.remove(obj)
     new = [obj for obj in bpy.data.objects if obj not in before]
+    for obj in [obj for obj in new if obj.type == "MESH"]:
+        obj.data.name = "gltf." + obj.data.name
     m = transform_matrix(o.get("transform", {})) @ GLTF_TO_BLENDER.inverted()
     for obj in [obj for obj in new if obj.parent is None]:
         obj.matrix_world = m @ obj.matrix_world
@@ -228,6 +233,21 @@ def add_gltf(scene_dir, i, o, materials):
         for obj in [obj for obj in new if obj.type == "MESH"]:
             obj.data.materials.clear()
             obj.data.materials.append(materials[o["material"]])
+
+
+def check_bounds(expect):
+    """Fails unless the imported meshes' vertices span the box expected in octrace's coordinates."""
+    lo, hi = [math.inf] * 3, [-math.inf] * 3
+    for obj in [o for o in bpy.data.objects if o.type == "MESH" and o.data.name.startswith("gltf.")]:
+        for v in obj.data.vertices:
+            p = obj.matrix_world @ v.co
+            lo, hi = [min(a, b) for a, b in zip(lo, p)], [max(a, b) for a, b in zip(hi, p)]
+    want = [float(x) for x in expect.split(",")]
+    size = max(want[3 + k] - want[k] for k in range(3))
+    got = lo + hi
+    if any(abs(g - w) > 1e-3 * size for g, w in zip(got, want)):
+        fail(f"the imported glTF spans {[round(x, 4) for x in got]}, not the expected {want}: wrong axes")
+    print(f"cycles_gltf.py: imported bounds {[round(x, 4) for x in got]} as expected")
 
 
 def set_distribution(name):
@@ -258,6 +278,9 @@ def build_scene(path, args):
         else:
             fail(f"{path}: objects[{i}]: type {kind} has no translation here")
     set_distribution(args.distribution)
+    bpy.context.view_layer.update()
+    if args.expect_bounds:
+        check_bounds(args.expect_bounds)
     return scene
 
 

@@ -17,15 +17,21 @@ the model).
   docs/fidelity/fidelity.py [--cases LIST] [--size N] [--spp N] [--cycles-spp N] [--quick]
       [--max-depth D] [--octrace PATH] [--blender PATH] [--cycles-threads T]
       [--renderers octrace,cycles] [--work DIR] [--docs DIR] [--check-world] [--no-check-world]
+      [--distribution MULTI_GGX|GGX] [--no-cache]
 
 Before rendering it checks the environment's orientation (--check-world does only that):
 a test map with one colour per axis direction, seen by each renderer along -z, +x, +y and,
 with rotate_deg 90, along -z again, must give the colour octrace's convention puts there.
---renderers cycles renders the Cycles half alone (its PNGs under --work) and writes no
+Cycles' renders are kept in --work with a key (the scene file, cycles_gltf.py, the
+settings) and reused while it matches (--no-cache renders them again); octrace always
+renders. The Cycles script also checks that Blender's import of each glTF fills the box
+its accessors' bounds give in octrace's coordinates (y up), so a wrong axis conversion
+fails there. --renderers cycles renders the Cycles half alone (its PNGs under --work) and writes no
 results. Errors are one line, "fidelity.py: error: ..."; the exit status is 1 on an error,
 2 when a case fails the -22 dB line, 0 when every case passes."""
 import argparse
 import datetime
+import hashlib
 import json
 import math
 import os
@@ -84,6 +90,7 @@ def parse_args(argv=None):
     p.add_argument("--docs", default=HERE, help="where scenes/, images/ and results.md go")
     p.add_argument("--check-world", action="store_true", help="only check the environment's orientation")
     p.add_argument("--no-check-world", action="store_true")
+    p.add_argument("--no-cache", action="store_true", help="render Cycles again even where --work holds its render")
     a = p.parse_args(argv)
     if a.quick:
         a.size, a.spp, a.cycles_spp = 128, 16, 16
@@ -169,7 +176,7 @@ def framing_camera(lo, hi, yaw_deg, pitch_deg, fov_deg, margin=0.9):
         distance = max(distance, float(p @ back) + max(abs(float(p @ right)), abs(float(p @ up))) / t)
     position = centre + distance * back
     return {"position": [round(float(v), 6) for v in position], "look_at": [round(float(v), 6) for v in centre],
-            "up": [0, 1, 0], "fov_y": fov_deg, "aperture_radius": 0.0, "focus_distance": 0.0}
+            "up": [0, 1, 0], "fov_y": fov_deg, "aperture_radius": 0.0}
 
 
 # --- scene files --------------------------------------------------------------------------
@@ -253,16 +260,70 @@ def render_octrace(a, scene, out, size, spp, max_depth):
     return rgb, depth > 0.0, seconds
 
 
+def transform_matrix(t):
+    """octrace's object transform: scale, then rotate about X, Y, Z, then translate."""
+    sc = t.get("scale", 1.0)
+    m = np.diag(([sc] * 3 if isinstance(sc, (int, float)) else list(sc)) + [1.0])
+    for axis, deg in zip("xyz", t.get("rotate_deg", [0, 0, 0])):
+        c, s_ = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+        i, j = {"x": (1, 2), "y": (2, 0), "z": (0, 1)}[axis]
+        r = np.eye(4)
+        r[i, i], r[i, j], r[j, i], r[j, j] = c, -s_, s_, c
+        m = r @ m
+    m[:3, 3] += np.array(t.get("translate", [0, 0, 0]), dtype=np.float64)
+    return m
+
+
+def expected_bounds(scene):
+    """The box the scene's glTF meshes must fill in octrace's coordinates once imported."""
+    with open(scene) as f:
+        s = json.load(f)
+    points = []
+    for o in s.get("objects", []):
+        if o.get("type") == "mesh":
+            lo, hi = gltf_bounds(os.path.join(os.path.dirname(scene), o["file"]))
+            m = transform_matrix(o.get("transform", {}))
+            for c in range(8):
+                corner = [hi[k] if c >> k & 1 else lo[k] for k in range(3)] + [1.0]
+                points.append((m @ np.array(corner))[:3])
+    return None if not points else (np.min(points, axis=0), np.max(points, axis=0))
+
+
+def cycles_cache_key(a, scene, size, spp, max_depth):
+    """What a Cycles render depends on: the scene file, this script, the settings."""
+    h = hashlib.sha256()
+    for path in (scene, os.path.join(HERE, "cycles_gltf.py")):
+        with open(path, "rb") as f:
+            h.update(f.read())
+    h.update(repr((a.blender, size, spp, max_depth, a.distribution)).encode())
+    return h.hexdigest()
+
+
 def render_cycles(a, scene, out, size, spp, max_depth):
-    cmd = [a.blender, "-b", "--factory-startup", "-P", os.path.join(HERE, "cycles_gltf.py"), "--", scene, out,
-           "--spp", str(spp), "--width", str(size), "--height", str(size), "--max-depth", str(max_depth),
-           "--threads", str(a.cycles_threads), "--distribution", a.distribution]
-    log, wall = run(cmd, f"Cycles on {scene}", out + ".log")
-    m = re.search(r"cycles_seconds: ([0-9.]+)", log)
+    key, sidecar = cycles_cache_key(a, scene, size, spp, max_depth), out + ".key.json"
+    cached = None
+    if not a.no_cache and os.path.exists(sidecar) and os.path.exists(out):
+        with open(sidecar) as f:
+            cached = json.load(f)
+    if cached and cached.get("key") == key:
+        print(f"fidelity: reusing {out} (same scene, script and settings)", flush=True)
+        seconds = cached["seconds"]
+    else:
+        cmd = [a.blender, "-b", "--factory-startup", "-P", os.path.join(HERE, "cycles_gltf.py"), "--", scene, out,
+               "--spp", str(spp), "--width", str(size), "--height", str(size), "--max-depth", str(max_depth),
+               "--threads", str(a.cycles_threads), "--distribution", a.distribution]
+        bounds = expected_bounds(scene)
+        if bounds is not None:
+            cmd.append("--expect-bounds=" + ",".join(f"{v:.6g}" for v in np.concatenate(bounds)))
+        log, wall = run(cmd, f"Cycles on {scene}", out + ".log")
+        m = re.search(r"cycles_seconds: ([0-9.]+)", log)
+        seconds = float(m.group(1)) if m else wall
+        with open(sidecar, "w") as f:
+            json.dump({"key": key, "seconds": seconds}, f)
     planes = read_exr(out)
     combined = fm.exr_layer(planes, out, ["ViewLayer.Combined."], "RGBA")
     env = fm.exr_layer(planes, out, ["ViewLayer.Env."])
-    return combined[..., :3] + env, combined[..., 3] > 0.0, float(m.group(1)) if m else wall
+    return combined[..., :3] + env, combined[..., 3] > 0.0, seconds
 
 
 def read_exr(path):
@@ -303,7 +364,7 @@ def world_scene(view, rotate_deg, hdri, scenes_dir):
     forward = np.array(AXES[view], dtype=np.float64)
     up = [0, 0, -1] if view in ("+y", "-y") else [0, 1, 0]
     camera = {"position": [0, 0, 0], "look_at": [float(v) for v in forward], "up": up, "fov_y": 10.0,
-              "aperture_radius": 0.0, "focus_distance": 0.0}
+              "aperture_radius": 0.0}
     s = base_scene(camera, scenes_dir, 8, 16, 1, rotate_deg, hdri)
     s["materials"] = {"grey": {"type": "pbr", "base_color": [0.5, 0.5, 0.5], "metallic": 0.0, "roughness": 1.0}}
     # Out of sight behind the camera: a scene with nothing in it is refused or warned about.
