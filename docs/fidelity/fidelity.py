@@ -416,7 +416,7 @@ def compare(case, renders, images_dir):
                  np.concatenate([half(o8[..., :3]), half(c8[..., :3])], axis=1))
     fm.write_png(os.path.join(images_dir, case + "-diff.png"), fm.difference_image(o8, c8, mask))
     return {"case": case, "db": db, "pass": fm.passes(db), "octrace_s": o_s, "cycles_s": c_s,
-            "model_share": float(mask.mean()), "mask_agreement": float((o_mask == c_mask).mean())}
+            "model_share": float(mask.mean()), "mask_iou": float((o_mask & c_mask).sum() / max(1, mask.sum()))}
 
 
 def seconds(r, key):
@@ -427,9 +427,9 @@ def result_line(a, r):
     spp = f"{a.spp} / {a.cycles_spp}"
     if "error" in r:
         return (f"| {r['case']} | - | error: {r['error']} | {seconds(r, 'octrace_s')} | {seconds(r, 'cycles_s')} "
-                f"| {spp} | - |")
+                f"| {spp} | - | - |")
     return (f"| {r['case']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {seconds(r, 'octrace_s')} | "
-            f"{seconds(r, 'cycles_s')} | {spp} | {100 * r['model_share']:.1f} % |")
+            f"{seconds(r, 'cycles_s')} | {spp} | {100 * r['model_share']:.1f} % | {r['mask_iou']:.3f} |")
 
 
 def write_results(a, rows, path):
@@ -444,11 +444,14 @@ def write_results(a, rows, path):
              f"{a.spp} spp, Cycles {a.cycles_spp} spp ({a.cycles_threads} threads, {a.distribution}), "
              f"octrace max_depth {a.max_depth} = Cycles {a.max_depth - 1} bounces, studio HDRI.", "",
              "    docs/fidelity/fidelity.py " + " ".join(sys.argv[1:]), "",
-             "| case | dB | result | octrace s | Cycles s | spp (octrace / Cycles) | model pixels |",
-             "|---|---|---|---|---|---|---|"]
+             "| case | dB | result | octrace s | Cycles s | spp (octrace / Cycles) | model pixels | masks' IoU |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(result_line(a, r))
-    lines += ["", "Per case, `images/CASE.png` is octrace (left) beside Cycles (right) at half size and",
+    lines += ["", "Model pixels: the share of the image where either renderer's camera rays hit the model;",
+              "masks' IoU: where both do over where either does (1 when the silhouettes agree exactly).",
+              "octrace's seconds exclude its set-up, Cycles' its scene import (each renderer's own count).", "",
+              "Per case, `images/CASE.png` is octrace (left) beside Cycles (right) at half size and",
               "`images/CASE-diff.png` the delta: white where equal, red by the delta relative to the case's",
               "largest, grey outside the model's pixels.", ""]
     for r in [r for r in rows if "error" not in r]:
