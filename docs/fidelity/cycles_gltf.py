@@ -23,8 +23,10 @@
 # v = acos(E.z) / pi from the top, so E = (-d.z, -d.x, d.y) reproduces it; a rotation r
 # looks up Ry(-r) d. fidelity.py --check-world verifies both renderers against this.
 #
-# Materials: "pbr" becomes a Principled BSDF (base colour and alpha, metallic, roughness,
-# IOR and Specular = F0 / 0.08 for it, transmission, clearcoat, emission x strength); a
+# Materials: "pbr" becomes a Principled BSDF (base colour and alpha by alpha_mode: opaque
+# ignores it, mask keeps 1 at or above alpha_cutoff and 0 below, blend uses it; metallic, roughness,
+# IOR and Specular = F0 / 0.08 for it, transmission, clearcoat, emission x strength;
+# normal_scale is accepted, there being no normal texture to scale); textures are refused. A
 # mesh without "material" keeps what Blender's glTF importer made of its file's materials
 # (textures, normal maps, KHR_texture_transform, KHR_materials_*). Every Principled BSDF
 # gets --distribution (default MULTI_GGX: octrace's GGX compensates the energy lost to
@@ -50,7 +52,7 @@ from mathutils import Matrix, Vector  # noqa: E402
 GLTF_TO_BLENDER = Matrix(((1, 0, 0, 0), (0, 0, -1, 0), (0, 1, 0, 0), (0, 0, 0, 1)))
 OCTRACE_TO_CYCLES_ENV = Matrix(((0, 0, -1), (-1, 0, 0), (0, 1, 0)))
 PBR_FIELDS = {"type", "base_color", "metallic", "roughness", "ior", "transmission", "clearcoat",
-              "clearcoat_roughness", "emission", "emission_strength"}
+              "clearcoat_roughness", "emission", "emission_strength", "alpha_mode", "alpha_cutoff", "normal_scale"}
 
 
 def fail(what):
@@ -180,7 +182,14 @@ def make_material(name, m):
     p = mat.node_tree.nodes["Principled BSDF"]
     color = list(m.get("base_color", [1.0, 1.0, 1.0]))
     p.inputs["Base Color"].default_value = (*color[:3], 1.0)
-    p.inputs["Alpha"].default_value = color[3] if len(color) > 3 else 1.0
+    alpha, mode = color[3] if len(color) > 3 else 1.0, m.get("alpha_mode", "opaque")
+    if mode == "opaque":
+        alpha = 1.0
+    elif mode == "mask":
+        alpha = 1.0 if alpha >= m.get("alpha_cutoff", 0.5) else 0.0
+    elif mode != "blend":
+        fail(f"materials.{name}.alpha_mode: unknown mode {mode}")
+    p.inputs["Alpha"].default_value = alpha
     p.inputs["Metallic"].default_value = m.get("metallic", 1.0)
     p.inputs["Roughness"].default_value = m.get("roughness", 1.0)
     ior = m.get("ior", 1.5)

@@ -17,11 +17,13 @@ the model).
   docs/fidelity/fidelity.py [--cases LIST] [--size N] [--spp N] [--cycles-spp N] [--quick]
       [--max-depth D] [--octrace PATH] [--blender PATH] [--cycles-threads T]
       [--renderers octrace,cycles] [--work DIR] [--docs DIR] [--check-world] [--no-check-world]
-      [--distribution MULTI_GGX|GGX] [--no-cache]
+      [--distribution MULTI_GGX|GGX] [--no-cache] [--no-noise-floor]
 
 Before rendering it checks the environment's orientation (--check-world does only that):
 a test map with one colour per axis direction, seen by each renderer along -z, +x, +y and,
 with rotate_deg 90, along -z again, must give the colour octrace's convention puts there.
+Each case's Cycles render is also repeated with seed 1 (--no-noise-floor skips it): the
+score of Cycles against itself, the part of a score that sampling noise alone explains.
 Cycles' renders are kept in --work with a key (the scene file, cycles_gltf.py, the
 settings) and reused while it matches (--no-cache renders them again); octrace always
 renders. The Cycles script also checks that Blender's import of each glTF fills the box
@@ -91,6 +93,7 @@ def parse_args(argv=None):
     p.add_argument("--check-world", action="store_true", help="only check the environment's orientation")
     p.add_argument("--no-check-world", action="store_true")
     p.add_argument("--no-cache", action="store_true", help="render Cycles again even where --work holds its render")
+    p.add_argument("--no-noise-floor", action="store_true", help="skip Cycles' second render with another seed")
     a = p.parse_args(argv)
     if a.quick:
         a.size, a.spp, a.cycles_spp = 128, 16, 16
@@ -244,10 +247,10 @@ def run(cmd, what, log):
     return proc.stdout, time.time() - start
 
 
-def render_octrace(a, scene, out, size, spp, max_depth):
+def render_octrace(a, scene, out, size, spp, max_depth, seed=0):
     stats = out + ".stats.json"
     cmd = [a.octrace, "render", scene, "--out", out, "--spp", str(spp), "--width", str(size), "--height",
-           str(size), "--max-depth", str(max_depth), "--aov", "depth", "--stats", stats, "--quiet",
+           str(size), "--max-depth", str(max_depth), "--seed", str(seed), "--aov", "depth", "--stats", stats, "--quiet",
            "--checkpoint", out + ".ckpt"]
     _, wall = run(cmd, f"octrace on {scene}", out + ".log")
     with open(stats) as f:
@@ -289,18 +292,18 @@ def expected_bounds(scene):
     return None if not points else (np.min(points, axis=0), np.max(points, axis=0))
 
 
-def cycles_cache_key(a, scene, size, spp, max_depth):
+def cycles_cache_key(a, scene, size, spp, max_depth, seed):
     """What a Cycles render depends on: the scene file, this script, the settings."""
     h = hashlib.sha256()
     for path in (scene, os.path.join(HERE, "cycles_gltf.py")):
         with open(path, "rb") as f:
             h.update(f.read())
-    h.update(repr((a.blender, size, spp, max_depth, a.distribution)).encode())
+    h.update(repr((a.blender, size, spp, max_depth, seed, a.distribution)).encode())
     return h.hexdigest()
 
 
-def render_cycles(a, scene, out, size, spp, max_depth):
-    key, sidecar = cycles_cache_key(a, scene, size, spp, max_depth), out + ".key.json"
+def render_cycles(a, scene, out, size, spp, max_depth, seed=0):
+    key, sidecar = cycles_cache_key(a, scene, size, spp, max_depth, seed), out + ".key.json"
     cached = None
     if not a.no_cache and os.path.exists(sidecar) and os.path.exists(out):
         with open(sidecar) as f:
@@ -311,7 +314,7 @@ def render_cycles(a, scene, out, size, spp, max_depth):
     else:
         cmd = [a.blender, "-b", "--factory-startup", "-P", os.path.join(HERE, "cycles_gltf.py"), "--", scene, out,
                "--spp", str(spp), "--width", str(size), "--height", str(size), "--max-depth", str(max_depth),
-               "--threads", str(a.cycles_threads), "--distribution", a.distribution]
+               "--seed", str(seed), "--threads", str(a.cycles_threads), "--distribution", a.distribution]
         bounds = expected_bounds(scene)
         if bounds is not None:
             cmd.append("--expect-bounds=" + ",".join(f"{v:.6g}" for v in np.concatenate(bounds)))
@@ -407,6 +410,15 @@ def half(img):
     return np.round((x[0::2, 0::2] + x[1::2, 0::2] + x[0::2, 1::2] + x[1::2, 1::2]) / 4.0).astype(np.uint8)
 
 
+def noise_floor(a, case, scene, cycles):
+    """Cycles against itself with another seed, same settings: the score noise alone gives."""
+    out = os.path.join(a.work, f"{case}.cycles-seed1.exr")
+    print(f"fidelity: {case}: cycles with seed 1 (the noise floor)", flush=True)
+    rgb, mask, _ = render_cycles(a, scene, out, a.size, a.cycles_spp, a.max_depth, seed=1)
+    first = fm.opaque_rgba(fm.srgb8(cycles[0]))
+    return fm.fidelity_db(first, fm.opaque_rgba(fm.srgb8(rgb)), mask | cycles[1])
+
+
 def compare(case, renders, images_dir):
     (o_rgb, o_mask, o_s), (c_rgb, c_mask, c_s) = renders["octrace"], renders["cycles"]
     o8, c8 = fm.opaque_rgba(fm.srgb8(o_rgb)), fm.opaque_rgba(fm.srgb8(c_rgb))
@@ -426,9 +438,10 @@ def seconds(r, key):
 def result_line(a, r):
     spp = f"{a.spp} / {a.cycles_spp}"
     if "error" in r:
-        return (f"| {r['case']} | - | error: {r['error']} | {seconds(r, 'octrace_s')} | {seconds(r, 'cycles_s')} "
-                f"| {spp} | - | - |")
-    return (f"| {r['case']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {seconds(r, 'octrace_s')} | "
+        return (f"| {r['case']} | - | error: {r['error']} | - | {seconds(r, 'octrace_s')} | "
+                f"{seconds(r, 'cycles_s')} | {spp} | - | - |")
+    floor = f"{r['floor_db']:.1f}" if "floor_db" in r else "-"
+    return (f"| {r['case']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {floor} | {seconds(r, 'octrace_s')} | "
             f"{seconds(r, 'cycles_s')} | {spp} | {100 * r['model_share']:.1f} % | {r['mask_iou']:.3f} |")
 
 
@@ -444,11 +457,14 @@ def write_results(a, rows, path):
              f"{a.spp} spp, Cycles {a.cycles_spp} spp ({a.cycles_threads} threads, {a.distribution}), "
              f"octrace max_depth {a.max_depth} = Cycles {a.max_depth - 1} bounces, studio HDRI.", "",
              "    docs/fidelity/fidelity.py " + " ".join(sys.argv[1:]), "",
-             "| case | dB | result | octrace s | Cycles s | spp (octrace / Cycles) | model pixels | masks' IoU |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| case | dB | result | noise floor dB | octrace s | Cycles s | spp (octrace / Cycles) | model pixels "
+             "| masks' IoU |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(result_line(a, r))
-    lines += ["", "Model pixels: the share of the image where either renderer's camera rays hit the model;",
+    lines += ["", "Noise floor: Cycles against Cycles with another seed (same spp and settings), the score",
+              "that sampling noise alone gives: a case's dB near it says the renderers differ by little more",
+              "than noise (the metric squares a delta that is already squared, so rare bright samples weigh much).",
+              "", "Model pixels: the share of the image where either renderer's camera rays hit the model;",
               "masks' IoU: where both do over where either does (1 when the silhouettes agree exactly).",
               "octrace's seconds exclude its set-up, Cycles' its scene import (each renderer's own count).", "",
               "Per case, `images/CASE.png` is octrace (left) beside Cycles (right) at half size and",
@@ -492,12 +508,20 @@ def main(argv=None):
         return 0
     rows = []
     for case in a.cases:
-        renders, errors = render_case(a, case, write_scene(case, scenes_dir))
+        scene = write_scene(case, scenes_dir)
+        renders, errors = render_case(a, case, scene)
+        floor = {}
+        if "cycles" in renders and not a.no_noise_floor:
+            try:
+                floor["floor_db"] = noise_floor(a, case, scene, renders["cycles"])
+                print(f"fidelity: {case}: noise floor {floor['floor_db']:.2f} dB", flush=True)
+            except RenderFailed as e:
+                print(f"fidelity: {case}: noise floor: {e}", file=sys.stderr, flush=True)
         if errors:
             rows.append({"case": case, "error": "; ".join(errors.values()),
                          **{f"{r}_s": renders[r][2] for r in renders}})
         elif len(renders) == 2:
-            rows.append(compare(case, renders, images_dir))
+            rows.append({**compare(case, renders, images_dir), **floor})
             print(f"fidelity: {case}: {rows[-1]['db']:.2f} dB ({'pass' if rows[-1]['pass'] else 'FAIL'})",
                   flush=True)
     if len(a.renderers) == 2 and rows:
