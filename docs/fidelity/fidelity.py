@@ -445,7 +445,20 @@ def result_line(a, r):
             f"{seconds(r, 'cycles_s')} | {spp} | {100 * r['model_share']:.1f} % | {r['mask_iou']:.3f} |")
 
 
+def versions(a):
+    """octrace's --version (its git describe) and Blender's first line, for the report."""
+    out = []
+    for cmd in ([a.octrace, "--version"], [a.blender, "--version"]):
+        try:
+            proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+            out.append(proc.stdout.strip().splitlines()[0] if proc.stdout.strip() else "?")
+        except (OSError, subprocess.TimeoutExpired):
+            out.append("?")
+    return out
+
+
 def write_results(a, rows, path):
+    octrace_version, blender_version = versions(a)
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     lines = ["# Render fidelity: octrace beside Blender Cycles", "",
              "Written by `docs/fidelity/fidelity.py` (how it renders and measures: its head comment and",
@@ -455,7 +468,8 @@ def write_results(a, rows, path):
              "(10 log10); a case passes at -22 dB or below.", "",
              f"Run on {when}, {platform.node()} ({os.cpu_count()} cores): {a.size}x{a.size} px, octrace "
              f"{a.spp} spp, Cycles {a.cycles_spp} spp ({a.cycles_threads} threads, {a.distribution}), "
-             f"octrace max_depth {a.max_depth} = Cycles {a.max_depth - 1} bounces, studio HDRI.", "",
+             f"octrace max_depth {a.max_depth} = Cycles {a.max_depth - 1} bounces, studio HDRI; "
+             f"{octrace_version}, {blender_version}.", "",
              "    docs/fidelity/fidelity.py " + " ".join(sys.argv[1:]), "",
              "| case | dB | result | noise floor dB | octrace s | Cycles s | spp (octrace / Cycles) | model pixels "
              "| masks' IoU |", "|---|---|---|---|---|---|---|---|---|"]
