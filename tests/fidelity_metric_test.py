@@ -204,6 +204,9 @@ class Files(unittest.TestCase):
         self.assertEqual(d[0, 0].tolist(), [255, 0, 0])
         self.assertEqual(d[0, 1].tolist(), [255, 255, 255])
         self.assertEqual(d[1, 1].tolist(), [200, 200, 200])
+        # dR = 100 (delta 1600.9607): 4 sqrt(1600.9607 / 35215) = 0.85286, 255 x that = 217.48.
+        a[0, 1], b[0, 1] = [150, 20, 20, 255], [50, 20, 20, 255]
+        self.assertEqual(fm.difference_image(a, b, mask)[0, 1].tolist(), [255, 255 - 217, 255 - 217])
 
 
 if __name__ == "__main__":

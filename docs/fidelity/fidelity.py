@@ -11,7 +11,7 @@ octrace's scene file (docs/fidelity/scenes/CASE.json), renders it with octrace t
 Blender's glTF importer, the same camera, environment and path depth), converts both to
 8-bit sRGB (clamp, sRGB OETF, no exposure), and writes docs/fidelity/results.md and, per
 case, images/CASE.png (octrace left, Cycles right, each at half size) and
-images/CASE-diff.png (model-viewer's delta picture: red where they differ, grey outside
+images/CASE-diff.png (the delta on one scale for every case: red where they differ, grey outside
 the model).
 
   docs/fidelity/fidelity.py [--cases LIST] [--size N] [--spp N] [--cycles-spp N] [--quick]
@@ -482,8 +482,8 @@ def write_results(a, rows, path):
               "masks' IoU: where both do over where either does (1 when the silhouettes agree exactly).",
               "octrace's seconds exclude its set-up, Cycles' its scene import (each renderer's own count).", "",
               "Per case, `images/CASE.png` is octrace (left) beside Cycles (right) at half size and",
-              "`images/CASE-diff.png` the delta: white where equal, red by the delta relative to the case's",
-              "largest, grey outside the model's pixels.", ""]
+              "`images/CASE-diff.png` the delta: white where equal, red by 4 sqrt(delta / 35215) (full red from",
+              "a quarter of the largest colour distance, the same scale in every case), grey outside the model.", ""]
     for r in [r for r in rows if "error" not in r]:
         lines += [f"### {r['case']}", "", f"![{r['case']}: octrace, Cycles](images/{r['case']}.png) "
                   f"![{r['case']}: difference](images/{r['case']}-diff.png)", ""]

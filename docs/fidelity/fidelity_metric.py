@@ -100,12 +100,13 @@ def opaque_rgba(rgb8):
     return np.concatenate([rgb8, alpha], axis=-1)
 
 
-def difference_image(img1, img2, mask):
-    """model-viewer's delta picture: white where equal, red by delta relative to the
-    largest delta in the mask; outside the mask a light grey."""
+def difference_image(img1, img2, mask, gain=4.0):
+    """The delta as a picture on one scale for every case: white where equal, red by
+    gain * sqrt(delta / 35215) (a colour distance, full red from a quarter of the largest);
+    outside the mask a light grey. (model-viewer's own picture scales by the image's
+    largest delta instead, which a single stray bright sample then sets.)"""
     delta = np.where(mask, color_delta(img1, img2), 0.0)
-    peak = float(delta.max())
-    k = np.zeros_like(delta) if peak <= 0.0 else np.round(255.0 * delta / peak)
+    k = np.round(255.0 * np.minimum(1.0, gain * np.sqrt(delta / MAX_COLOR_DISTANCE)))
     out = np.empty(delta.shape + (3,), dtype=np.uint8)
     out[..., 0] = 255
     out[..., 1] = out[..., 2] = (255 - k).astype(np.uint8)
