@@ -15,9 +15,9 @@ images/CASE-diff.png (the delta on one scale for every case: red where they diff
 the model).
 
   docs/fidelity/fidelity.py [--cases LIST] [--size N] [--spp N] [--cycles-spp N] [--quick]
-      [--max-depth D] [--octrace PATH] [--blender PATH] [--cycles-threads T]
+      [--max-depth D] [--octrace PATH] [--octrace-label TEXT] [--blender PATH] [--cycles-threads T]
       [--renderers octrace,cycles] [--work DIR] [--docs DIR] [--check-world] [--no-check-world]
-      [--distribution MULTI_GGX|GGX] [--no-cache] [--no-noise-floor]
+      [--distribution MULTI_GGX|GGX] [--no-cache] [--no-noise-floor] [--report-only]
 
 Before rendering it checks the environment's orientation (--check-world does only that):
 a test map with one colour per axis direction, seen by each renderer along -z, +x, +y and,
@@ -28,7 +28,8 @@ Cycles' renders are kept in --work with a key (the scene file, cycles_gltf.py, t
 settings) and reused while it matches (--no-cache renders them again); octrace always
 renders. The Cycles script also checks that Blender's import of each glTF fills the box
 its accessors' bounds give in octrace's coordinates (y up), so a wrong axis conversion
-fails there. --renderers cycles renders the Cycles half alone (its PNGs under --work) and writes no
+fails there. --report-only renders nothing and writes results.md and the images from the
+renders --work holds (whatever settings made them). --renderers cycles renders the Cycles half alone (its PNGs under --work) and writes no
 results. Errors are one line, "fidelity.py: error: ..."; the exit status is 1 on an error,
 2 when a case fails the -22 dB line, 0 when every case passes."""
 import argparse
@@ -84,6 +85,7 @@ def parse_args(argv=None):
     p.add_argument("--quick", action="store_true", help="128 px, 16 spp for both")
     p.add_argument("--max-depth", type=int, default=8, help="octrace's max_depth; Cycles gets max_depth - 1 bounces")
     p.add_argument("--octrace", default=os.path.join(ROOT, "build", "release", "src", "octrace"))
+    p.add_argument("--octrace-label", help="what results.md calls the octrace build (default: its --version)")
     p.add_argument("--blender", default=os.environ.get("OCTRACE_BLENDER", "blender"))
     p.add_argument("--cycles-threads", type=int, default=2)
     p.add_argument("--distribution", choices=["MULTI_GGX", "GGX"], default="MULTI_GGX")
@@ -94,6 +96,8 @@ def parse_args(argv=None):
     p.add_argument("--no-check-world", action="store_true")
     p.add_argument("--no-cache", action="store_true", help="render Cycles again even where --work holds its render")
     p.add_argument("--no-noise-floor", action="store_true", help="skip Cycles' second render with another seed")
+    p.add_argument("--report-only", action="store_true",
+                   help="render nothing: results.md and images from the renders already in --work")
     a = p.parse_args(argv)
     if a.quick:
         a.size, a.spp, a.cycles_spp = 128, 16, 16
@@ -252,9 +256,12 @@ def render_octrace(a, scene, out, size, spp, max_depth, seed=0):
     cmd = [a.octrace, "render", scene, "--out", out, "--spp", str(spp), "--width", str(size), "--height",
            str(size), "--max-depth", str(max_depth), "--seed", str(seed), "--aov", "depth", "--stats", stats, "--quiet",
            "--checkpoint", out + ".ckpt"]
-    _, wall = run(cmd, f"octrace on {scene}", out + ".log")
-    with open(stats) as f:
-        seconds = json.load(f).get("seconds", wall)
+    wall = 0.0 if a.report_only else run(cmd, f"octrace on {scene}", out + ".log")[1]
+    try:
+        with open(stats) as f:
+            seconds = json.load(f).get("seconds", wall)
+    except (OSError, ValueError) as e:
+        raise RenderFailed(f"{stats}: {e}") from e
     planes = read_exr(out)
     rgb = fm.exr_layer(planes, out, [""])
     depth = planes.get("depth.Z")
@@ -308,9 +315,11 @@ def render_cycles(a, scene, out, size, spp, max_depth, seed=0):
     if not a.no_cache and os.path.exists(sidecar) and os.path.exists(out):
         with open(sidecar) as f:
             cached = json.load(f)
-    if cached and cached.get("key") == key:
+    if cached and (cached.get("key") == key or a.report_only):
         print(f"fidelity: reusing {out} (same scene, script and settings)", flush=True)
         seconds = cached["seconds"]
+    elif a.report_only:
+        raise RenderFailed(f"{out}: no Cycles render to report (run without --report-only)")
     else:
         cmd = [a.blender, "-b", "--factory-startup", "-P", os.path.join(HERE, "cycles_gltf.py"), "--", scene, out,
                "--spp", str(spp), "--width", str(size), "--height", str(size), "--max-depth", str(max_depth),
@@ -459,6 +468,7 @@ def versions(a):
 
 def write_results(a, rows, path):
     octrace_version, blender_version = versions(a)
+    octrace_version = a.octrace_label or octrace_version
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     lines = ["# Render fidelity: octrace beside Blender Cycles", "",
              "Written by `docs/fidelity/fidelity.py` (how it renders and measures: its head comment and",
@@ -516,7 +526,7 @@ def main(argv=None):
     scenes_dir, images_dir = os.path.join(a.docs, "scenes"), os.path.join(a.docs, "images")
     for d in (a.work, scenes_dir, images_dir):
         os.makedirs(d, exist_ok=True)
-    if not a.no_check_world or a.check_world:
+    if (not a.no_check_world and not a.report_only) or a.check_world:
         check_world(a)
     if a.check_world:
         return 0
