@@ -10,7 +10,7 @@ octrace's scene file (docs/fidelity/scenes/CASE.json), renders it with octrace t
 (with the depth AOV: the model's pixels) and with Cycles (cycles_gltf.py run by blender -b:
 Blender's glTF importer, the same camera, environment and path depth), converts both to
 8-bit sRGB (clamp, sRGB OETF, no exposure), and writes docs/fidelity/results.md and, per
-case, images/CASE.png (octrace left, Cycles right, each at half size) and
+case, images/CASE.png (octrace left, Cycles right; each at half size above 256 px) and
 images/CASE-diff.png (the delta on one scale for every case: red where they differ, grey outside
 the model).
 
@@ -40,6 +40,7 @@ import math
 import os
 import platform
 import re
+import shlex
 import subprocess
 import sys
 import time
@@ -433,8 +434,9 @@ def compare(case, renders, images_dir):
     o8, c8 = fm.opaque_rgba(fm.srgb8(o_rgb)), fm.opaque_rgba(fm.srgb8(c_rgb))
     mask = o_mask | c_mask
     db = fm.fidelity_db(o8, c8, mask)
+    side = (lambda img: img) if o8.shape[1] <= 256 else half  # the pair at most 512 px wide
     fm.write_png(os.path.join(images_dir, case + ".png"),
-                 np.concatenate([half(o8[..., :3]), half(c8[..., :3])], axis=1))
+                 np.concatenate([side(o8[..., :3]), side(c8[..., :3])], axis=1))
     fm.write_png(os.path.join(images_dir, case + "-diff.png"), fm.difference_image(o8, c8, mask))
     return {"case": case, "db": db, "pass": fm.passes(db), "octrace_s": o_s, "cycles_s": c_s,
             "model_share": float(mask.mean()), "mask_iou": float((o_mask & c_mask).sum() / max(1, mask.sum()))}
@@ -480,7 +482,7 @@ def write_results(a, rows, path):
              f"{a.spp} spp, Cycles {a.cycles_spp} spp ({a.cycles_threads} threads, {a.distribution}), "
              f"octrace max_depth {a.max_depth} = Cycles {a.max_depth - 1} bounces, studio HDRI; "
              f"{octrace_version}, {blender_version}.", "",
-             "    docs/fidelity/fidelity.py " + " ".join(sys.argv[1:]), "",
+             "    docs/fidelity/fidelity.py " + shlex.join(sys.argv[1:]), "",
              "| case | dB | result | noise floor dB | octrace s | Cycles s | spp (octrace / Cycles) | model pixels "
              "| masks' IoU |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -491,7 +493,8 @@ def write_results(a, rows, path):
               "", "Model pixels: the share of the image where either renderer's camera rays hit the model;",
               "masks' IoU: where both do over where either does (1 when the silhouettes agree exactly).",
               "octrace's seconds exclude its set-up, Cycles' its scene import (each renderer's own count).", "",
-              "Per case, `images/CASE.png` is octrace (left) beside Cycles (right) at half size and",
+              "Per case, `images/CASE.png` is octrace (left) beside Cycles (right), each at half size",
+              "above 256 px, and",
               "`images/CASE-diff.png` the delta: white where equal, red by 4 sqrt(delta / 35215) (full red from",
               "a quarter of the largest colour distance, the same scale in every case), grey outside the model.", ""]
     for r in [r for r in rows if "error" not in r]:
