@@ -32,6 +32,7 @@ add_executable(octrace_cpu_tests
   ray_work_test.cpp
   image_test.cpp
   checkpoint_test.cpp
+  adaptive_test.cpp
   shader_source_test.cpp
   microfacet_test.cpp
   pbr_test.cpp
@@ -62,8 +63,9 @@ if(NOT OCTRACE_SANITIZE)
     render_job_test.cpp
     scale_test.cpp
     materials_gpu_test.cpp
+    pathtrace_pbr_test.cpp
   )
-  target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main)
+  target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main PkgConfig::STB)
   target_compile_definitions(octrace_gpu_tests PRIVATE OCTRACE_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
   gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
@@ -129,6 +131,9 @@ if(OCTRACE_BUILD_VIEWER)
     viewer_edit_test.cpp
     viewer_budget_test.cpp
     viewer_tonemap_test.cpp
+    viewer_spp_view_test.cpp
+    viewer_timer_ring_test.cpp
+    viewer_tile_plan_test.cpp
   )
   target_link_libraries(octrace_viewer_tests PRIVATE octrace_viewer octrace_test_support GTest::gtest_main)
   gtest_discover_tests(octrace_viewer_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

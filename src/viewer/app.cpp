@@ -13,28 +13,17 @@
 #include "core/error.h"
 #include "viewer/object_edit.h"
 #include "viewer/screenshot.h"
+#include "viewer/tile_plan.h"
 
 namespace ot::viewer {
 namespace {
 
 constexpr double kSettleSeconds = 0.3;  // after the last change, the view counts as still
 
-// Drivers whose timer queries do not time GPU work (software rasterisers run the
-// dispatches on the CPU before the query ends): their frame times are wall clock.
-bool software_renderer(const std::string& renderer) {
-  for (const char* name : {"llvmpipe", "softpipe", "SwiftShader", "Software Rasterizer"}) {
-    if (renderer.find(name) != std::string::npos) return true;
-  }
-  return false;
-}
-
 // Pixels in `count` tiles of the renderer's pass from tile `first`.
 std::uint64_t tile_pixels(const Renderer& r, int first, int count) {
   std::uint64_t pixels = 0;
-  for (int i = first; i < std::min(first + count, r.tiles_per_pass()); ++i) {
-    const Renderer::TileRect t = r.tile_rect(i);
-    pixels += static_cast<std::uint64_t>(t.width) * static_cast<std::uint64_t>(t.height);
-  }
+  for (int i = first; i < std::min(first + count, r.tiles_per_pass()); ++i) pixels += r.tile_pixel_count(i);
   return pixels;
 }
 
@@ -101,6 +90,7 @@ ViewerApp::ViewerApp(const ViewerOptions& o)
   shown_ = initial_state(scene_, o.accel);
   shown_.tonemap = o.tonemap;
   shown_.exposure = o.exposure;
+  if (shown_.noise_threshold > 0.0f) set_adaptive(shown_);
   wanted_ = shown_;
   home_ = scene_.camera;
   emissive_once_.resize(scene_.materials.size());
@@ -109,15 +99,12 @@ ViewerApp::ViewerApp(const ViewerOptions& o)
   for (std::size_t i = 0; i < scene_.objects.size(); ++i) lights_[i] = is_light(scene_, scene_.materials, i);
   const Aabb bounds = scene_.bounds();
   scene_size_ = bounds.empty() ? 1.0f : std::max(glm::length(bounds.extent()), 1e-6f);
-  gpu_timer_ = !software_renderer(gl_.renderer);
-  glGenQueries(4, queries_);
+  timers_ = std::make_unique<TimerRing>(!software_renderer(gl_.renderer));
   gpu::check_gl("viewer set-up");
   log(fmt::format("ready: {} x {}, {}, {}", full_width_, full_height_, accel_name(o.accel), gl_.renderer));
 }
 
-ViewerApp::~ViewerApp() {
-  if (window_) glDeleteQueries(4, queries_);
-}
+ViewerApp::~ViewerApp() = default;
 
 void ViewerApp::log(const std::string& line) const {
   if (!options_.verbose) return;
@@ -131,8 +118,8 @@ int ViewerApp::run() {
   double last = now();
   while (!quit_ && !glfwWindowShouldClose(window_->handle())) {
     // Idle (waiting for events) only once the full-resolution image has its samples.
-    const bool busy = (full_width_ > 0 && (renderer_->samples() < wanted_.target_spp || divisor_ > 1)) ||
-                      gestures_.active() || interacting() || screenshot_requested_ || reset_requested_;
+    const bool busy = (full_width_ > 0 && (!refined() || divisor_ > 1)) || gestures_.active() || interacting() ||
+                      screenshot_requested_ || reset_requested_;
     if (busy) {
       glfwPollEvents();
     } else {
@@ -184,7 +171,7 @@ void ViewerApp::frame(double dt) {
     if (actions.accel_stats_open) build_missing_stats();
     choose_resolution();
     trace();
-    read_timers();
+    timers_->read();
     update_rates();
     // A screenshot is of the full-size image: asked for while a moving view shows a
     // preview, it is taken once the image is back at full size with a sample.
@@ -238,12 +225,14 @@ void ViewerApp::apply_changes() {
       if (is_light(scene_, scene_.materials, i)) lights_[i] = true;
     }
   }
+  if (c.environment) renderer_->set_environment(wanted_.env_intensity, wanted_.env_rotate_deg);
   if (c.camera) {
     scene_.camera = wanted_.camera;
     scene_.background = wanted_.background;
     renderer_->camera_changed();
   }
   if (c.max_depth) renderer_->set_max_depth(wanted_.max_depth);
+  if (c.adaptive) set_adaptive(wanted_);
   if (c.accel) {
     renderer_->set_accel(wanted_.accel);
     log(fmt::format("accelerator {}", accel_name(wanted_.accel)));
@@ -279,7 +268,7 @@ void ViewerApp::choose_resolution() {
 
 void ViewerApp::trace() {
   tiles_last_frame_ = 0;
-  if (renderer_->samples() >= wanted_.target_spp) {
+  if (refined()) {
     if (!converged_logged_ && divisor_ == 1) {
       log(fmt::format("converged at {} spp", renderer_->samples()));
       converged_logged_ = true;
@@ -287,13 +276,9 @@ void ViewerApp::trace() {
     return;
   }
   converged_logged_ = false;
-  const std::uint64_t allowed = budget_.frame_pixels();
-  const double limit = budget_.settings().frame_seconds;
-  const bool timing = gpu_timer_ && !query_pending_[query_next_];
-  if (timing) glBeginQuery(GL_TIME_ELAPSED, queries_[query_next_]);
+  FrameTiles this_frame{budget_.frame_pixels(), budget_.settings().frame_seconds};
+  timers_->begin();
   const double t0 = now();
-  std::uint64_t pixels = 0;
-  int tiles = 0;
   try {
     for (;;) {
       if (tiles_done_ == 0) {
@@ -301,62 +286,35 @@ void ViewerApp::trace() {
         if (t != tile_) renderer_->set_tile(t);
         tile_ = t;
       }
-      const int left = renderer_->tiles_per_pass() - tiles_done_;
-      const std::uint64_t tile_px = static_cast<std::uint64_t>(tile_) * static_cast<std::uint64_t>(tile_);
-      int n = 1;
-      if (allowed > 0) {
-        // Stop at the budget; on drivers that trace at dispatch (llvmpipe) the clock also
-        // stops a frame whose tiles turn out costlier than estimated.
-        if (tiles > 0 && (pixels + tile_px > allowed || now() - t0 >= limit)) break;
-        const std::uint64_t fit = std::max<std::uint64_t>(1, (allowed - std::min(allowed, pixels)) / tile_px);
-        const std::uint64_t chunk = std::max<std::uint64_t>(1, allowed / tile_px / 4);
-        n = static_cast<int>(std::min<std::uint64_t>({fit, chunk, static_cast<std::uint64_t>(left)}));
-      }
-      pixels += tile_pixels(*renderer_, tiles_done_, n);
+      const int n = next_tile_batch(this_frame, tile_, renderer_->tiles_per_pass() - tiles_done_, now() - t0);
+      if (n == 0) break;
+      this_frame.pixels += tile_pixels(*renderer_, tiles_done_, n);
       // The rows these tiles cover need resolving.
       const Renderer::TileRect first = renderer_->tile_rect(tiles_done_);
       const Renderer::TileRect last = renderer_->tile_rect(std::min(tiles_done_ + n, renderer_->tiles_per_pass()) - 1);
       dirty_begin_ = std::min(dirty_begin_, first.y);
       dirty_end_ = std::max(dirty_end_, last.y + last.height);
       const bool done = renderer_->render_tiles(n);
-      tiles += n;
+      this_frame.tiles += n;
       tiles_done_ += n;
       if (done) {
         tiles_done_ = 0;
         // While the view moves, one pass shows it; more would refine a view about to change.
-        if (renderer_->samples() >= wanted_.target_spp || interacting()) break;
+        if (refined() || interacting()) break;
       }
-      if (allowed == 0) break;
+      if (this_frame.allowed == 0) break;
     }
   } catch (const Error& e) {
     recover(e);
   }
   glFinish();
-  if (timing) {
-    glEndQuery(GL_TIME_ELAPSED);
-    query_pending_[query_next_] = true;
-    query_next_ = (query_next_ + 1) % 4;
-  }
+  timers_->end();
   const double seconds = now() - t0;
-  budget_.record(pixels, seconds);
+  budget_.record(this_frame.pixels, seconds);
   trace_seconds_total_ += seconds;
   wall_trace_ms_ = seconds * 1e3;
   longest_trace_ms_ = std::max(longest_trace_ms_, wall_trace_ms_);
-  tiles_last_frame_ = tiles;
-}
-
-void ViewerApp::read_timers() {
-  for (int k = 0; k < 4; ++k) {
-    if (!query_pending_[k]) continue;
-    GLint available = 0;
-    glGetQueryObjectiv(queries_[k], GL_QUERY_RESULT_AVAILABLE, &available);
-    if (!available) continue;
-    GLuint64 ns = 0;
-    glGetQueryObjectui64v(queries_[k], GL_QUERY_RESULT, &ns);
-    query_pending_[k] = false;
-    if (ns == 0) gpu_timer_ = false;  // this driver's timer does not see the dispatches
-    gpu_trace_ms_ = static_cast<double>(ns) * 1e-6;
-  }
+  tiles_last_frame_ = this_frame.tiles;
 }
 
 void ViewerApp::update_rates() {
@@ -377,6 +335,22 @@ void ViewerApp::update_rates() {
   rate_hits_ = c.rays_hit;
 }
 
+bool ViewerApp::refined() const { return renderer_->samples() >= wanted_.target_spp || renderer_->all_converged(); }
+
+// Adaptive sampling at the state's threshold (0: off), from the scene's minimum (at most
+// the target) or else Cycles' default.
+void ViewerApp::set_adaptive(const ViewState& s) {
+  const int target = std::max(s.target_spp, 1);
+  renderer_->set_adaptive(adaptive_settings(s.noise_threshold, std::min(scene_.render.min_spp, target), target,
+                                            "noise threshold", "minimum spp"));
+}
+
+DisplaySettings ViewerApp::display_settings() const {
+  // The spp view shows red at the most samples a pixel holds now (one more mid-pass).
+  const int most = renderer_->samples() + (renderer_->next_tile() > 0 ? 1 : 0);
+  return DisplaySettings{wanted_.tonemap, wanted_.exposure, wanted_.selected, wanted_.spp_view, std::max(most, 1)};
+}
+
 void ViewerApp::draw() {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, std::max(full_width_, 0), std::max(full_height_, 0));
@@ -384,7 +358,7 @@ void ViewerApp::draw() {
   glClear(GL_COLOR_BUFFER_BIT);
   if (full_width_ > 0 && full_height_ > 0) {
     display_->resolve(renderer_->accum_buffer(), renderer_->object_id_buffer(), renderer_->width(), renderer_->height(),
-                      dirty_begin_, dirty_end_, DisplaySettings{wanted_.tonemap, wanted_.exposure, wanted_.selected});
+                      dirty_begin_, dirty_end_, display_settings());
     dirty_begin_ = std::numeric_limits<int>::max();
     dirty_end_ = 0;
     display_->present(Viewport{0, 0, full_width_, full_height_});
@@ -420,7 +394,7 @@ PanelInfo ViewerApp::panel_info() const {
   p.title = fmt::format("octrace: {}", options_.scene.filename().string());
   p.renderer = gl_.renderer;
   p.samples = renderer_->samples();
-  p.converged = renderer_->samples() >= wanted_.target_spp && divisor_ == 1;
+  p.converged = refined() && divisor_ == 1;
   p.width = renderer_->width();
   p.height = renderer_->height();
   p.full_width = full_width_;
@@ -429,8 +403,8 @@ PanelInfo ViewerApp::panel_info() const {
   p.tile = tile_;
   p.tiles_per_frame = tiles_last_frame_;
   p.frame_ms = frame_ms_;
-  p.gpu_timer = gpu_timer_;
-  p.trace_ms = gpu_timer_ ? gpu_trace_ms_ : wall_trace_ms_;
+  p.gpu_timer = timers_->enabled();
+  p.trace_ms = timers_->enabled() ? timers_->last_ms() : wall_trace_ms_;
   p.rays_per_second = rays_per_second_;
   p.triangles = renderer_->gpu_scene().triangles.size();
   p.spheres = renderer_->gpu_scene().spheres.size();

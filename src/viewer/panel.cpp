@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <cfloat>
+#include <cmath>
 
 #include "viewer/object_edit.h"
 
@@ -56,9 +58,14 @@ void render_section(ViewState& w, PanelActions& actions) {
   if (ImGui::Combo("accelerator", &accel, kAccelNames.names.data(), 3)) w.accel = static_cast<AccelKind>(accel);
   ImGui::SliderInt("max depth", &w.max_depth, 0, 64, "%d", ImGuiSliderFlags_AlwaysClamp);
   if (ImGui::InputInt("target spp", &w.target_spp, 16, 256)) w.target_spp = std::clamp(w.target_spp, 1, 1 << 24);
+  if (ImGui::InputFloat("noise threshold", &w.noise_threshold, 0.001f, 0.01f, "%.4f"))
+    w.noise_threshold = std::isfinite(w.noise_threshold) ? std::clamp(w.noise_threshold, 0.0f, 1.0f) : 0.0f;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("adaptive sampling: pixels whose noise falls below this stop (0: off)");
   int curve = static_cast<int>(w.tonemap);
   if (ImGui::Combo("tone mapping", &curve, kToneMapNames.names.data(), 3)) w.tonemap = static_cast<ToneMap>(curve);
   ImGui::SliderFloat("exposure", &w.exposure, -10.0f, 10.0f, "%.2f EV", ImGuiSliderFlags_AlwaysClamp);
+  ImGui::Checkbox("samples per pixel view", &w.spp_view);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("each pixel's sample count: dark blue 1, red the most any pixel has");
   ImGui::SliderFloat("field of view", &w.camera.fov_y, 5.0f, 150.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
   drag3("background", w.background, 0.01f, 0.0f, 1e6f);
   if (ImGui::Button("reset samples (R)")) actions.reset_accumulation = true;
@@ -120,6 +127,42 @@ void lights_section(ViewState& w, const Scene& scene, const PanelInfo& info, con
   if (!any) ImGui::TextUnformatted("no emissive object (light comes from the background)");
 }
 
+// A PBR material's factors (its textures are the file's); albedo, emission and ior follow
+// them for what reads only those (light power, the albedo AOV).
+void pbr_editor(Material& m) {
+  PbrDesc& d = m.pbr;
+  const ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
+  ImGui::ColorEdit4("base colour", &d.base_color.x, ImGuiColorEditFlags_Float);
+  ImGui::SliderFloat("metallic", &d.metallic, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("roughness", &d.roughness, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("ior", &d.ior, 1.0f, 3.0f, "%.3f", clamp);
+  ImGui::SliderFloat("transmission", &d.transmission, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("clearcoat", &d.clearcoat, 0.0f, 1.0f, "%.3f", clamp);
+  ImGui::SliderFloat("clearcoat roughness", &d.clearcoat_roughness, 0.0f, 1.0f, "%.3f", clamp);
+  drag3("emission", d.emission, 0.05f, 0.0f, 1e6f);
+  int textures = 0;
+  for (const TextureSlot* t : d.slots()) textures += t->present() ? 1 : 0;
+  text("{} texture(s); the factors above multiply them", textures);
+  m.albedo = vec3(d.base_color);
+  m.emission = d.emission;
+  m.ior = d.ior;
+}
+
+// The environment light's intensity and rotation, and the thin lens.
+void environment_and_lens_section(ViewState& w, const Scene& scene) {
+  const ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
+  if (scene.environment.map) {
+    ImGui::SliderFloat("environment", &w.env_intensity, 0.0f, 100.0f, "%.3f", clamp | ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderFloat("rotation", &w.env_rotate_deg, -180.0f, 180.0f, "%.1f deg", clamp);
+  } else {
+    ImGui::TextUnformatted("no environment map (the scene file's \"environment\")");
+  }
+  ImGui::DragFloat("aperture radius", &w.camera.aperture_radius, 0.001f, 0.0f, 1e6f, "%.4f", clamp);
+  float focus = w.camera.focus();
+  if (ImGui::DragFloat("focus distance", &focus, 0.01f, 1e-4f, 1e9f, "%.4g", clamp)) w.camera.focus_distance = focus;
+  ImGui::TextUnformatted("F: focus on what is under the cursor");
+}
+
 void materials_section(ViewState& w) {
   const bool scroll = w.materials.size() > 6;
   const ImGuiTreeNodeFlags open = w.materials.size() <= 4 ? ImGuiTreeNodeFlags_DefaultOpen : 0;
@@ -129,7 +172,13 @@ void materials_section(ViewState& w) {
     ImGui::PushID(static_cast<int>(i));
     if (ImGui::TreeNodeEx("material", open, "%s", m.name.c_str())) {
       int type = static_cast<int>(m.type);
-      if (ImGui::Combo("type", &type, kMaterialTypeNames.names.data(), 3)) m.type = static_cast<MaterialType>(type);
+      if (ImGui::Combo("type", &type, kMaterialTypeNames.names.data(), 4)) m.type = static_cast<MaterialType>(type);
+      if (m.type == MaterialType::Pbr) {
+        pbr_editor(m);
+        ImGui::TreePop();
+        ImGui::PopID();
+        continue;
+      }
       ImGui::ColorEdit3("albedo", &m.albedo.x, ImGuiColorEditFlags_Float);
       drag3("emission", m.emission, 0.05f, 0.0f, 1e6f);
       ImGui::BeginDisabled(m.type != MaterialType::Glass);
@@ -183,6 +232,7 @@ void controls_section() {
       "drag selected  move it (Shift: rotate, Ctrl: scale)\n"
       "Home / V       reset the view\n"
       "R              reset samples\n"
+      "F              focus the lens on what is under the cursor\n"
       "P              save a PNG screenshot\n"
       "F1             hide or show this panel\n"
       "Esc            quit");
@@ -206,6 +256,7 @@ PanelActions draw_panel(ViewState& w, const Scene& scene, const PanelInfo& info,
   if (ImGui::CollapsingHeader("Selection", ImGuiTreeNodeFlags_DefaultOpen)) selection_section(w, scene, info);
   if (ImGui::CollapsingHeader("Lights")) lights_section(w, scene, info, lights, emissive_once);
   if (ImGui::CollapsingHeader("Materials")) materials_section(w);
+  if (ImGui::CollapsingHeader("Environment and lens")) environment_and_lens_section(w, scene);
   if (ImGui::CollapsingHeader("Accelerators")) {
     actions.accel_stats_open = true;
     accel_section(info, w);
