@@ -35,12 +35,10 @@
 # --expect-bounds fails the render unless the imported meshes' vertices span that box
 # (fidelity.py passes the box of the glTF accessors' bounds, in octrace's coordinates).
 # It prints one line "cycles_seconds: S", the render's wall time (scene set-up excluded).
-import argparse
 import json
 import math
 import os
 import sys
-import time
 
 import numpy
 
@@ -49,90 +47,49 @@ numpy.bool = bool  # Debian's numpy 1.24 dropped the alias Blender 3.4's glTF im
 import bpy  # noqa: E402
 from mathutils import Matrix, Vector  # noqa: E402
 
+# The bench's Cycles translation (src/bench/cycles_scene.py): render settings, camera,
+# transforms, errors and the timed render are its, so both compare octrace alike.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src", "bench"))
+import cycles_scene as base  # noqa: E402
+
+base.PROG = "cycles_gltf.py"
+fail = base.fail
+transform_matrix = base.transform_matrix
+
 GLTF_TO_BLENDER = Matrix(((1, 0, 0, 0), (0, 0, -1, 0), (0, 1, 0, 0), (0, 0, 0, 1)))
 OCTRACE_TO_CYCLES_ENV = Matrix(((0, 0, -1), (-1, 0, 0), (0, 1, 0)))
 PBR_FIELDS = {"type", "base_color", "metallic", "roughness", "ior", "transmission", "clearcoat",
               "clearcoat_roughness", "emission", "emission_strength", "alpha_mode", "alpha_cutoff", "normal_scale"}
 
 
-def fail(what):
-    print("cycles_gltf.py: error: " + what, file=sys.stderr)
-    sys.exit(1)
-
-
 def parse_args():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    p = argparse.ArgumentParser(prog="cycles_gltf.py")
-    p.add_argument("scene")
-    p.add_argument("out")
-    for name in ("spp", "width", "height", "max_depth", "seed", "threads"):
-        p.add_argument("--" + name.replace("_", "-"), type=int)
+    p = base.arg_parser()
     p.add_argument("--distribution", choices=["MULTI_GGX", "GGX"], default="MULTI_GGX")
     p.add_argument("--expect-bounds", help="x0,y0,z0,x1,y1,z1: the box the imported meshes must fill")
-    return p.parse_args(argv)
+    return p.parse_args(base.script_argv())
 
 
 def setup_render(scene, r, args):
-    scene.render.engine = "CYCLES"
-    c = scene.cycles
-    c.device = "CPU"
-    c.samples = args.spp or r.get("spp", 1000)
-    c.use_adaptive_sampling = False
-    c.use_denoising = False
-    c.seed = args.seed if args.seed is not None else r.get("seed", 0)
-    depth = args.max_depth if args.max_depth is not None else r.get("max_depth", 8)
-    if depth < 1:
-        fail("max_depth 0 (emission only) has no Cycles setting")
-    c.max_bounces = c.diffuse_bounces = c.glossy_bounces = c.transmission_bounces = depth - 1
-    c.transparent_max_bounces = depth - 1
-    c.volume_bounces = 0
-    c.caustics_reflective = c.caustics_refractive = True
-    c.sample_clamp_direct = c.sample_clamp_indirect = 0.0
-    c.blur_glossy = 0.0
-    c.pixel_filter_type = "BOX"
-    c.filter_width = 1.0
-    scene.render.resolution_x = args.width or r.get("width", 600)
-    scene.render.resolution_y = args.height or r.get("height", 600)
-    scene.render.resolution_percentage = 100
-    if args.threads:
-        scene.render.threads_mode = "FIXED"
-        scene.render.threads = args.threads
-    scene.view_settings.view_transform = "Standard"
-    scene.view_settings.look = "None"
-    scene.view_settings.exposure = 0.0
-    scene.view_settings.gamma = 1.0
+    """The bench's settings (cycles_scene.py), with a transparent film and the Environment
+    pass: the film's alpha is the model's mask, and the two passes add to the picture."""
+    base.setup_render(scene, r, args)
     scene.render.film_transparent = True
     scene.view_layers[0].use_pass_environment = True
-    s = scene.render.image_settings
-    s.file_format = "OPEN_EXR_MULTILAYER"
-    s.color_depth = "32"
-    s.exr_codec = "ZIP"
+    scene.render.image_settings.file_format = "OPEN_EXR_MULTILAYER"
 
 
 def setup_camera(scene, cam):
-    pos = Vector(cam["position"])
-    forward = (Vector(cam["look_at"]) - pos).normalized()
-    right = forward.cross(Vector(cam.get("up", [0, 1, 0]))).normalized()
-    up = right.cross(forward)
-    data = bpy.data.cameras.new("camera")
-    data.sensor_fit = "VERTICAL"
-    data.angle_y = math.radians(cam.get("fov_y", 39.3))
-    data.clip_start = max(cam.get("near_clip", 0.0), 1e-6)
-    data.clip_end = 1e8
+    """The bench's camera, plus the thin lens: Cycles' aperture radius is focal length /
+    (2 f-stop), the focal length in metres."""
+    base.setup_camera(scene, cam)
     aperture = cam.get("aperture_radius", 0.0)
     if aperture > 0.0:
-        # Cycles' aperture radius is focal length / (2 f-stop), the focal length in metres.
+        data = scene.camera.data
         data.dof.use_dof = True
-        data.dof.focus_distance = cam.get("focus_distance", (Vector(cam["look_at"]) - pos).length)
+        data.dof.focus_distance = cam.get(
+            "focus_distance", (Vector(cam["look_at"]) - Vector(cam["position"])).length)
         data.dof.aperture_fstop = data.lens * 1e-3 / (2.0 * aperture)
         data.dof.aperture_blades = 0
-    obj = bpy.data.objects.new("camera", data)
-    m = Matrix.Identity(4)
-    for row in range(3):
-        m[row][0], m[row][1], m[row][2], m[row][3] = right[row], up[row], -forward[row], pos[row]
-    obj.matrix_world = m
-    scene.collection.objects.link(obj)
-    scene.camera = obj
 
 
 def environment_rotation(rotate_deg):
@@ -201,14 +158,6 @@ def make_material(name, m):
     p.inputs["Emission"].default_value = (*m.get("emission", [0.0, 0.0, 0.0]), 1.0)
     p.inputs["Emission Strength"].default_value = m.get("emission_strength", 1.0)
     return mat
-
-
-def transform_matrix(t):
-    s = t.get("scale", 1.0)
-    s = [s] * 3 if isinstance(s, (int, float)) else s
-    rx, ry, rz = (math.radians(a) for a in t.get("rotate_deg", [0, 0, 0]))
-    return (Matrix.Translation(Vector(t.get("translate", [0, 0, 0]))) @ Matrix.Rotation(rz, 4, "Z") @
-            Matrix.Rotation(ry, 4, "Y") @ Matrix.Rotation(rx, 4, "X") @ Matrix.Diagonal((*s, 1.0)))
 
 
 def add_sphere(o, material):
@@ -295,11 +244,7 @@ def build_scene(path, args):
 
 def main():
     args = parse_args()
-    scene = build_scene(args.scene, args)
-    scene.render.filepath = os.path.abspath(args.out)
-    start = time.time()
-    bpy.ops.render.render(write_still=True)
-    print(f"cycles_seconds: {time.time() - start:.3f}")
+    base.render(build_scene(args.scene, args), args.out)
 
 
 main()

@@ -24,9 +24,9 @@ a test map with one colour per axis direction, seen by each renderer along -z, +
 with rotate_deg 90, along -z again, must give the colour octrace's convention puts there.
 Each case's Cycles render is also repeated with seed 1 (--no-noise-floor skips it): the
 score of Cycles against itself, the part of a score that sampling noise alone explains.
-Cycles' renders are kept in --work with a key (the scene file, cycles_gltf.py, the
-settings) and reused while it matches (--no-cache renders them again); octrace always
-renders. The Cycles script also checks that Blender's import of each glTF fills the box
+Cycles' renders are kept in --work with a key (the scene file, cycles_gltf.py, the bench's
+cycles_scene.py it imports, the settings) and reused while it matches (--no-cache renders
+them again); octrace always renders. The Cycles script also checks that Blender's import of each glTF fills the box
 its accessors' bounds give in octrace's coordinates (y up), so a wrong axis conversion
 fails there. --report-only renders nothing and writes results.md and the images from the
 renders --work holds (whatever settings made them). --renderers cycles renders the Cycles half alone (its PNGs under --work) and writes no
@@ -48,6 +48,7 @@ import time
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+CYCLES_SCENE = os.path.join(HERE, "..", "..", "src", "bench", "cycles_scene.py")
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import fidelity_metric as fm  # noqa: E402
@@ -301,9 +302,9 @@ def expected_bounds(scene):
 
 
 def cycles_cache_key(a, scene, size, spp, max_depth, seed):
-    """What a Cycles render depends on: the scene file, this script, the settings."""
+    """What a Cycles render depends on: the scene file, the two scripts, the settings."""
     h = hashlib.sha256()
-    for path in (scene, os.path.join(HERE, "cycles_gltf.py")):
+    for path in (scene, os.path.join(HERE, "cycles_gltf.py"), CYCLES_SCENE):
         with open(path, "rb") as f:
             h.update(f.read())
     h.update(repr((a.blender, size, spp, max_depth, seed, a.distribution)).encode())

@@ -49,19 +49,30 @@ def strip_comments(text):
     return "".join(out)
 
 
+PROG = "cycles_scene.py"  # what errors are prefixed with (a script that imports this sets its own)
+
+
 def fail(what):
-    print("cycles_scene.py: error: " + what, file=sys.stderr)
+    print(PROG + ": error: " + what, file=sys.stderr)
     sys.exit(1)
 
 
-def parse_args():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    p = argparse.ArgumentParser(prog="cycles_scene.py")
+def arg_parser():
+    """The arguments after Blender's "--": the scene, the output, and the render's integers."""
+    p = argparse.ArgumentParser(prog=PROG)
     p.add_argument("scene")
     p.add_argument("out")
     for name in ("spp", "width", "height", "max_depth", "seed", "threads"):
         p.add_argument("--" + name.replace("_", "-"), type=int)
-    return p.parse_args(argv)
+    return p
+
+
+def script_argv():
+    return sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+
+
+def parse_args():
+    return arg_parser().parse_args(script_argv())
 
 
 def setup_render(scene, r, args):
@@ -264,13 +275,19 @@ def build_scene(path, args):
     return scene
 
 
-def main():
-    args = parse_args()
-    scene = build_scene(args.scene, args)
-    scene.render.filepath = os.path.abspath(args.out)
+def render(scene, out):
+    """Renders the scene to `out` and prints Cycles' own seconds (the bench reads them)."""
+    scene.render.filepath = os.path.abspath(out)
     start = time.time()
     bpy.ops.render.render(write_still=True)
     print(f"cycles_seconds: {time.time() - start:.3f}")
 
 
-main()
+def main():
+    args = parse_args()
+    render(build_scene(args.scene, args), args.out)
+
+
+# docs/fidelity/cycles_gltf.py imports this file for its render settings, camera and transforms.
+if __name__ == "__main__":
+    main()
