@@ -76,12 +76,10 @@ struct Cone {
 };
 
 #ifdef OT_PBR
-HitAttributes shade_attributes(Hit hit, Surface s) { return hit_attributes(hit, s.n_out); }
-
 // Transmitting materials see the outward normal (pbr.glsl then knows inside from
 // outside); opaque ones the normal on the side the ray came from (two-sided surfaces).
 PbrSurface pbr_at(Hit hit, Surface s, float cone_width, float cos_hit) {
-  HitAttributes a = shade_attributes(hit, s);
+  HitAttributes a = hit_attributes(hit, s.n_out);
   PbrMaterial pm = pbr_materials[s.material];
   vec3 n = pm.transmission > 0.0f && !s.front ? -s.ns : s.ns;
   return pbr_surface(pm, a.uv, a.color, n, a.tangent, cone_lod(cone_width, cos_hit, a.uv_density));
@@ -109,15 +107,12 @@ float coverage_u(Sampler smp, uint depth, uint pass) {
   return float(h >> 8u) * (1.0f / 16777216.0f);
 }
 
-// Whether a ray passes through the surface it hit (a hole of a MASK, or a BLEND's coverage).
-bool passes_through(Hit hit, vec3 o, vec3 d, float u) {
-  uint material = is_triangle(hit.prim) ? triangle_at(hit.prim).material
-                                        : spheres[hit.prim - params.num_triangles].material;
-  if (materials[material].type != OT_MAT_PBR) return false;
-  PbrMaterial pm = pbr_materials[material];
+// Whether a ray passes through the surface s it hit (a hole of a MASK, or a BLEND's coverage).
+bool passes_through(Hit hit, Surface s, float u) {
+  if (materials[s.material].type != OT_MAT_PBR) return false;
+  PbrMaterial pm = pbr_materials[s.material];
   if ((pm.flags & OT_PBR_ALPHA_MODE_MASK) == OT_ALPHA_OPAQUE) return false;
-  Surface s = surface_at(hit, o, d);
-  HitAttributes a = shade_attributes(hit, s);
+  HitAttributes a = hit_attributes(hit, s.n_out);
   float alpha = pm.base_color.w * a.color.w * pbr_texture(pm.base_color_texture, a.uv, -100.0f, vec4(1.0f)).w;
   return pbr_passes_through(pbr_coverage(pm, alpha), u);
 }
@@ -129,8 +124,8 @@ Hit trace_surface(OT_INOUT(vec3) o, vec3 d, Sampler smp, uint depth, OT_INOUT(ui
   Hit hit = trace_closest(o, d, 0.0f, OT_INF);
 #ifdef OT_ALPHA
   for (uint pass = 0u; hit.prim != OT_NO_PRIM && pass < OT_ALPHA_PASSES; ++pass) {
-    if (!passes_through(hit, o, d, coverage_u(smp, depth, pass))) break;
     Surface s = surface_at(hit, o, d);
+    if (!passes_through(hit, s, coverage_u(smp, depth, pass))) break;
     o = offset_ray_origin(s.p, -s.ng);
     hit = trace_closest(o, d, 0.0f, OT_INF);
     rays += 1u;
@@ -148,8 +143,8 @@ bool occluded(vec3 from, vec3 to, bool infinite, Sampler smp, uint depth) {
   for (uint pass = 0u; pass < OT_ALPHA_PASSES; ++pass) {
     Hit hit = trace_closest(from, d, 0.0f, tmax);
     if (hit.prim == OT_NO_PRIM) return false;
-    if (!passes_through(hit, from, d, coverage_u(smp, depth + 64u, pass))) return true;
     Surface s = surface_at(hit, from, d);
+    if (!passes_through(hit, s, coverage_u(smp, depth + 64u, pass))) return true;
     from = offset_ray_origin(s.p, -s.ng);
     if (!infinite) d = to - from;
   }
@@ -203,10 +198,7 @@ vec3 light_emission(LightSample ls) {
 #ifdef OT_PBR
   uint material = prim_material(ls.prim);
   if (materials[material].type == OT_MAT_PBR && luminance(ls.emission) > 0.0f) {
-    Hit hit = Hit(0.0f, ls.prim, ls.bary);
-    Surface s;
-    s.n_out = ls.normal;
-    HitAttributes a = shade_attributes(hit, s);
+    HitAttributes a = hit_attributes(Hit(0.0f, ls.prim, ls.bary), ls.normal);
     PbrMaterial pm = pbr_materials[material];
     vec4 e = pbr_texture(pm.emission_texture, a.uv, -100.0f, vec4(1.0f));
     return pm.emission * vec3(e.x, e.y, e.z);
