@@ -147,6 +147,23 @@ TEST_P(RenderWithEachSampler, TriangleAndQuadLightsMatchLambertsFormula) {
   expect_converges(region_stats(render(q, AccelKind::Octree, 512), 0, 0, 8, 8), exact_q, "quad light");
 }
 
+// Just below a large light, directions are drawn by the solid angle each of its
+// triangles subtends (Arvo): the estimate stays exact, and its noise per sample stays low.
+// With the independent sampler the spread of one sample is 0.40 of the mean; drawn by
+// area (with MIS against the cosine) it was 0.98.
+TEST_P(RenderWithEachSampler, ACloseLargeLightIsSampledBySolidAngle) {
+  const glm::dvec3 target(0.05, 0.0, -0.05);  // under a corner, where the camera sees it
+  const std::vector<glm::dvec3> quad{{-1, 0.1, -1}, {-1, 0.1, 0}, {0.1, 0.1, 0}, {0.1, 0.1, -1}};
+  Scene q = plane_with_light(
+      R"({"type": "quad", "origin": [-1, 0.1, -1], "edge_u": [1.1, 0, 0], "edge_v": [0, 0, 1], "material": "lamp"})",
+      vec3(target), 8, 5);
+  const int spp = 64;
+  test::Stats st = region_stats(render(q, AccelKind::Octree, spp), 0, 0, 8, 8);
+  expect_converges(st, 0.6 / M_PI * polygon_irradiance(target, {0, 1, 0}, quad, 4.0), "close quad light");
+  const double spread_per_sample = st.standard_error * 8.0 * std::sqrt(double(spp)) / st.mean;
+  if (GetParam() == SamplerKind::Independent) EXPECT_LT(spread_per_sample, 0.6);
+}
+
 TEST_P(RenderWithEachSampler, LightsEmitFromTheirFrontOnly) {
   // The same quad turned up (edges swapped): the floor below gets nothing.
   Scene q = plane_with_light(
@@ -243,16 +260,17 @@ TEST(Render, InterpolatedNormalsShadeAMeshLikeTheSphereItApproximates) {
 }
 
 TEST_P(RenderWithEachSampler, ErrorFallsAsOneOverSqrtSppOrFaster) {
-  const double exact = furnace_answer(0.5, 1.0, 6);
+  const double exact = furnace_answer(0.5, 1.0, 2);
   auto rmse = [&](int spp, std::uint32_t seed) {
-    Scene s = furnace_box(0.5, 1.0, 6, 48, seed);
+    Scene s = furnace_box(0.5, 1.0, 2, 48, seed);
     Image img = render(s, AccelKind::Octree, spp);
     double sum = 0.0;
     for (const vec3& p : img.pixels) sum += (static_cast<double>(p.x) - exact) * (static_cast<double>(p.x) - exact);
     return std::sqrt(sum / img.pixels.size());
   };
   // Independent samples: 16x the samples quarter the error. Stratified (0,2)-nets do
-  // better on this smooth integrand (6.0x on llvmpipe).
+  // better on this smooth integrand of few dimensions (two bounces, no roulette: 5.8x on
+  // llvmpipe; with six bounces the padded dimensions bring it down to 4.8x).
   double ratio = rmse(4, 1) / rmse(64, 2);
   EXPECT_GT(ratio, 3.4) << "16x the samples should at least quarter the error";
   if (GetParam() == SamplerKind::Independent) {

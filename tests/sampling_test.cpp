@@ -2,6 +2,7 @@
 // their densities (chi-square tests on equal-probability bins).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 
 #include "shaders/kernels.h"
@@ -120,6 +121,86 @@ TEST(Sampling, FrameIsOrthonormal) {
     EXPECT_NEAR(glm::dot(t, b), 0.0f, 1e-5f);
     EXPECT_NEAR(glm::length(t), 1.0f, 1e-5f);
     EXPECT_NEAR(glm::dot(glm::cross(t, b), n), 1.0f, 1e-5f);  // right-handed
+  }
+}
+
+// A spherical triangle given by three unit vertices, and its parts for the tests below.
+struct SphTri {
+  glm::dvec3 a, b, c;
+};
+
+// Girard's theorem in double precision: the area is the angle sum less pi.
+double girard_area(const SphTri& t) {
+  auto angle = [](glm::dvec3 at, glm::dvec3 p, glm::dvec3 q) {
+    glm::dvec3 u = glm::normalize(p - glm::dot(p, at) * at), v = glm::normalize(q - glm::dot(q, at) * at);
+    return std::acos(glm::clamp(glm::dot(u, v), -1.0, 1.0));
+  };
+  return angle(t.a, t.b, t.c) + angle(t.b, t.c, t.a) + angle(t.c, t.a, t.b) - M_PI;
+}
+
+bool inside(const SphTri& t, glm::dvec3 d) {
+  double s = glm::sign(glm::dot(t.a, glm::cross(t.b, t.c)));
+  return s * glm::dot(d, glm::cross(t.a, t.b)) >= -1e-6 && s * glm::dot(d, glm::cross(t.b, t.c)) >= -1e-6 &&
+         s * glm::dot(d, glm::cross(t.c, t.a)) >= -1e-6;
+}
+
+// The four triangles between the arcs' midpoints tile the triangle exactly (great arcs).
+std::vector<SphTri> split4(const SphTri& t) {
+  glm::dvec3 ab = glm::normalize(t.a + t.b), bc = glm::normalize(t.b + t.c), ca = glm::normalize(t.c + t.a);
+  return {{t.a, ab, ca}, {ab, t.b, bc}, {ca, bc, t.c}, {ab, bc, ca}};
+}
+
+SphTri triangle_seen_from(glm::dvec3 p, glm::dvec3 v0, glm::dvec3 v1, glm::dvec3 v2) {
+  return {glm::normalize(v0 - p), glm::normalize(v1 - p), glm::normalize(v2 - p)};
+}
+
+const std::vector<SphTri> kSphericalTriangles = {
+    {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},                                                // an octant: pi / 2
+    triangle_seen_from({0.1, 0.05, 0}, {-1, -1, 0.02}, {1, -1, 0.02}, {0, 1, 0.02}),  // nearly a hemisphere
+    triangle_seen_from({0, 0, 0}, {-1, -0.01, 1}, {1, -0.01, 1}, {0, 0.02, 1}),       // a sliver
+    triangle_seen_from({0, 0, 0}, {0, 0, 1}, {0.205, 0, 1}, {0, 0.205, 1}),           // about 0.02 sr, the least
+};
+
+TEST(Sampling, SphericalTriangleAreaAgreesWithGirard) {
+  EXPECT_NEAR(f.spherical_triangle_area(vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)), M_PI / 2.0, 1e-6);
+  for (const SphTri& t : kSphericalTriangles) {
+    double area = f.spherical_triangle_area(vec3(t.a), vec3(t.b), vec3(t.c));
+    EXPECT_NEAR(area, girard_area(t), 1e-5 * std::max(1.0, girard_area(t)) + 1e-7);
+    EXPECT_NEAR(f.spherical_triangle_area(vec3(t.c), vec3(t.b), vec3(t.a)), area, 1e-6);  // either winding
+  }
+}
+
+// Arvo's samples fall inside the triangle and uniformly: each of its 16 triangles of the
+// second midpoint subdivision receives its share of the area (15 degrees of freedom,
+// rejected at p = 0.001, critical value 37.7). Every vertex takes its turn as the one the
+// map starts from.
+void expect_uniform_spherical_triangle(const SphTri& t) {
+  std::vector<SphTri> bins;
+  for (const SphTri& q : split4(t))
+    for (const SphTri& r : split4(q)) bins.push_back(r);
+  const double area = girard_area(t);
+  std::vector<double> counts(bins.size(), 0.0), expected;
+  for (const SphTri& r : bins) expected.push_back(girard_area(r) / area);
+  const float omega = f.spherical_triangle_area(vec3(t.a), vec3(t.b), vec3(t.c));
+  const int samples = 1000000;
+  uint state = f.rng_init(11u, 5u, 0u);
+  const double side = glm::sign(glm::dot(t.a, glm::cross(t.b, t.c)));
+  for (int i = 0; i < samples; ++i) {
+    glm::dvec3 d(f.sample_spherical_triangle(vec3(t.a), vec3(t.b), vec3(t.c), omega, f.rng_next2(state)));
+    ASSERT_NEAR(glm::length(d), 1.0, 1e-5);
+    for (auto [p, q] : {std::pair{t.a, t.b}, {t.b, t.c}, {t.c, t.a}})  // inside, up to rounding
+      ASSERT_GT(side * glm::dot(d, glm::normalize(glm::cross(p, q))), -1e-5) << "area " << area;
+    auto bin = std::find_if(bins.begin(), bins.end(), [&](const SphTri& r) { return inside(r, d); });
+    if (bin != bins.end()) counts[static_cast<std::size_t>(bin - bins.begin())] += 1.0;
+  }
+  EXPECT_LT(chi_square(counts, expected, samples), 37.7) << "area " << area;
+}
+
+TEST(Sampling, SphericalTriangleIsUniformInSolidAngle) {
+  for (const SphTri& t : kSphericalTriangles) {
+    expect_uniform_spherical_triangle(t);
+    expect_uniform_spherical_triangle({t.b, t.c, t.a});
+    expect_uniform_spherical_triangle({t.c, t.a, t.b});
   }
 }
 

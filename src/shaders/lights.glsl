@@ -1,7 +1,9 @@
 // Next-event estimation: pick an emissive primitive in proportion to its power (area x
 // luminance of its emission), then a point on it; densities are per solid angle seen
 // from the shading point and include the pick. Spheres outside of which the point lies
-// are sampled by the cone they subtend, otherwise (and triangles) uniformly by area (GLSL only).
+// are sampled by the cone they subtend, otherwise uniformly by area; triangles by the
+// solid angle they subtend (Arvo) where it is large enough for that to matter and be
+// exact in floats, otherwise uniformly by area (GLSL only).
 
 struct LightSample {
   vec3 point;
@@ -46,6 +48,34 @@ float sphere_one_minus_cos(float r, float dist2) {
   return sin2 / (1.0f + sqrt(1.0f - sin2));
 }
 
+// Below this solid angle a triangle's uniform area density is nearly uniform in solid
+// angle already, and Arvo's map in floats strays from uniform (by 0.5 % at 4e-3 sr; within
+// what a million samples resolve from 0.02 sr up: sampling_test); near 2 pi, where the
+// point is on the triangle's plane, too.
+#define OT_SOLID_ANGLE_MIN 0.02f
+#define OT_SOLID_ANGLE_MAX 6.2f
+
+// The solid angle of the triangle seen from p, or 0 where it is sampled by area.
+float triangle_sampled_solid_angle(Triangle tri, vec3 p) {
+  vec3 a = normalize(tri.v0 - p);
+  vec3 b = normalize(tri.v0 + tri.e1 - p);
+  vec3 c = normalize(tri.v0 + tri.e2 - p);
+  float omega = spherical_triangle_area(a, b, c);
+  return omega > OT_SOLID_ANGLE_MIN && omega < OT_SOLID_ANGLE_MAX ? omega : 0.0f;
+}
+
+// Barycentrics (of v1, v2) of where the ray from p along w meets the triangle's plane,
+// kept inside the triangle against rounding.
+vec2 triangle_bary_along(Triangle tri, vec3 p, vec3 w) {
+  vec3 pv = cross(w, tri.e2);
+  float det = dot(tri.e1, pv);
+  if (det == 0.0f) return vec2(1.0f / 3.0f);
+  vec3 sv = p - tri.v0;
+  float b1 = clamp(dot(sv, pv) / det, 0.0f, 1.0f);
+  float b2 = clamp(dot(w, cross(sv, tri.e1)) / det, 0.0f, 1.0f - b1);
+  return vec2(b1, b2);
+}
+
 float area_to_solid_angle(float pdf_area, vec3 p, vec3 point, vec3 normal) {
   vec3 w = point - p;
   float dist2 = dot(w, w);
@@ -61,6 +91,9 @@ float light_pdf(uint prim, vec3 p, vec3 point, vec3 normal) {
     vec3 dc = sph.center - p;
     float omc = sphere_one_minus_cos(sph.radius, dot(dc, dc));
     if (omc > 0.0f) return pmf * pdf_uniform_cone(omc);
+  } else {
+    float omega = triangle_sampled_solid_angle(triangle_at(prim), p);
+    if (omega > 0.0f) return pmf / omega;
   }
   return pmf * area_to_solid_angle(1.0f / prim_area(prim), p, point, normal);
 }
@@ -73,7 +106,15 @@ LightSample sample_light(vec3 p, float u_pick, vec2 u) {
   ls.emission = materials[prim_material(prim)].emission;
   if (is_triangle(prim)) {
     Triangle tri = triangle_at(prim);
-    vec2 b = sample_uniform_triangle(u);
+    float omega = triangle_sampled_solid_angle(tri, p);
+    vec2 b;
+    if (omega > 0.0f) {
+      vec3 w = sample_spherical_triangle(normalize(tri.v0 - p), normalize(tri.v0 + tri.e1 - p),
+                                         normalize(tri.v0 + tri.e2 - p), omega, u);
+      b = triangle_bary_along(tri, p, w);
+    } else {
+      b = sample_uniform_triangle(u);
+    }
     ls.bary = b;
     ls.point = tri.v0 + b.x * tri.e1 + b.y * tri.e2;
     ls.normal = normalize(cross(tri.e1, tri.e2));

@@ -49,7 +49,11 @@ uniform uint u_adaptive;
 uniform uint u_list_offset;
 uniform uint u_list_count;
 
-#define OT_RR_START_DEPTH 3u
+// Russian roulette: a path whose throughput is at least this goes on; below it, it goes
+// on with probability throughput / this. On cornell-bunny (64 spp, depth 8) relMSE x rays
+// was 1.58x lower than with survival = throughput from the third bounce, and 1.23x lower
+// than with no roulette (docs/bench/log/2026-12-22-light-sampling-and-roulette.md).
+#define OT_RR_THROUGHPUT 0.25f
 // Camera rays start as cones of zero width: the jittered positions of a pixel's samples
 // already average the texture over the pixel (as Cycles, which samples full-resolution
 // textures, does). A cone of a whole pixel's angle (params.pixel_spread) would blur by a
@@ -339,8 +343,8 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOU
 #endif
     o = offset_ray_origin(s.p, side > 0.0f ? s.ng : -s.ng);
     d = bs.wi;
-    if (depth + 1u >= OT_RR_START_DEPTH) {
-      float q = min(max(beta.x, max(beta.y, beta.z)), 0.95f);
+    float q = max(beta.x, max(beta.y, beta.z)) / OT_RR_THROUGHPUT;
+    if (q < 1.0f) {
       if (sampler_1d(smp, bounce_dim(depth, OT_DIM_RR)) >= q) break;
       beta /= q;
     }

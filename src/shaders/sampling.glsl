@@ -55,6 +55,41 @@ vec2 sample_uniform_triangle(vec2 u) {
   return vec2(u.y * su, 1.0f - su);
 }
 
+// Solid angle of the spherical triangle of the unit vectors a, b, c (Van Oosterom and
+// Strackee 1983): tan(area / 2) = |a . (b x c)| / (1 + a.b + b.c + c.a), accurate also
+// for small triangles, where the sum of the angles less pi cancels.
+float spherical_triangle_area(vec3 a, vec3 b, vec3 c) {
+  return 2.0f * atan(abs(dot(a, cross(b, c))), 1.0f + dot(a, b) + dot(b, c) + dot(c, a));
+}
+
+// The unit vector along the part of v perpendicular to the unit vector n (0 if none).
+vec3 perpendicular_part(vec3 v, vec3 n) {
+  vec3 w = v - dot(v, n) * n;
+  float l = length(w);
+  return l > 0.0f ? w / l : vec3(0.0f);
+}
+
+// A direction uniform in solid angle over the spherical triangle of the unit vectors a, b,
+// c, whose solid angle is `area` (Arvo 1995, "Stratified sampling of spherical
+// triangles"). u.x picks the sub-triangle a, b, c' of area u.x x area, with c' on the arc
+// from a to c; u.y the point on the arc from b to c', by the cosine of its angle to b.
+vec3 sample_spherical_triangle(vec3 a, vec3 b, vec3 c, float area, vec2 u) {
+  vec3 n_ab = perpendicular_part(b, a);  // the arcs' directions leaving a
+  vec3 n_ac = perpendicular_part(c, a);
+  float cos_alpha = clamp(dot(n_ab, n_ac), -1.0f, 1.0f);  // the angle at a
+  float sin_alpha = sqrt(max(0.0f, 1.0f - cos_alpha * cos_alpha));
+  float alpha = acos(cos_alpha);
+  float s = sin(u.x * area - alpha);
+  float t = cos(u.x * area - alpha);
+  float p = t - cos_alpha;
+  float q = s + sin_alpha * dot(a, b);
+  float den = (q * s + p * t) * sin_alpha;
+  float cos_ac = den != 0.0f ? clamp(((q * t - p * s) * cos_alpha - q) / den, -1.0f, 1.0f) : 1.0f;
+  vec3 c2 = cos_ac * a + sqrt(max(0.0f, 1.0f - cos_ac * cos_ac)) * n_ac;
+  float z = 1.0f - u.y * (1.0f - dot(c2, b));
+  return z * b + sqrt(max(0.0f, 1.0f - z * z)) * perpendicular_part(c2, b);
+}
+
 // Orthonormal basis around a unit vector n (Duff et al. 2017).
 vec3 frame_tangent(vec3 n) {
   float s = n.z >= 0.0f ? 1.0f : -1.0f;
