@@ -129,8 +129,10 @@ std::string check_attributes_and_images(const Mesh& m) {
   for (const TextureImage& image : m.images) {
     if (image.width <= 0 || image.height <= 0 || image.width > kMaxTextureSize || image.height > kMaxTextureSize)
       return fmt::format("image {} of {}x{} texels", image.name, image.width, image.height);
-    if (image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
-      return fmt::format("image {} holds {} bytes", image.name, image.rgba.size());
+    const std::size_t texels = std::size_t(image.width) * std::size_t(image.height) * 4;
+    if (image.is_float() ? !image.rgba.empty() || image.rgba_float.size() != texels : image.rgba.size() != texels)
+      return fmt::format("image {} holds {} bytes and {} floats", image.name, image.rgba.size(),
+                         image.rgba_float.size());
   }
   return "";
 }

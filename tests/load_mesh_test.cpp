@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/sanitizer.h"
+#include "image/image.h"
 #include "scene/mesh.h"
 #include "support/test_scenes.h"
 
@@ -550,6 +551,65 @@ TEST(LoadMesh, BadTexturesAreOneLineErrorsNamingThem) {
   msg = load_error(oversized);
   expect_one_line_naming(msg, oversized, "huge.png");
   EXPECT_NE(msg.find("20000x20000"), std::string::npos) << msg;
+}
+
+// KHR_texture_transform's own texCoord overrides its textureInfo's (which the importer
+// alone would use), in the core material's textures and in an extension's.
+TEST(LoadMesh, TextureTransformTexCoordOverridesTheTextureInfos) {
+  ScratchDir dir("texcoord");
+  std::ifstream in(test::asset("gltf/BoxTextured-glTF/CesiumLogoFlat.png"), std::ios::binary);
+  dir.write("logo.png", std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  nlohmann::json doc = textured({{"uri", "logo.png"}});
+  doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = 3;
+  auto transformed = [](int texcoord, const nlohmann::json& transform) {
+    return nlohmann::json{{"index", 0}, {"texCoord", texcoord}, {"extensions", {{"KHR_texture_transform", transform}}}};
+  };
+  nlohmann::json& glass = doc["materials"][0];
+  glass["pbrMetallicRoughness"]["baseColorTexture"] = transformed(0, {{"texCoord", 1}, {"scale", {2, 2}}});
+  glass["emissiveTexture"] = transformed(1, {{"texCoord", 0}});
+  glass["normalTexture"] = transformed(1, {{"offset", {0.5, 0}}});  // no override: TEXCOORD_1 stays
+  glass["pbrMetallicRoughness"]["metallicRoughnessTexture"] = transformed(0, {{"texCoord", 2}});
+  glass["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1},
+                                                    {"clearcoatNormalTexture", transformed(0, {{"texCoord", 1}})}};
+  doc["extensionsUsed"].push_back("KHR_texture_transform");
+  doc["extensionsUsed"].push_back("KHR_materials_clearcoat");
+  Mesh m = load_mesh(dir.write("texcoord.gltf", doc.dump()));
+  const PbrDesc& d = material_named(m, "glass").desc;
+  ASSERT_TRUE(d.base_color_texture.present());
+  EXPECT_EQ(d.base_color_texture.texcoord, 1u);
+  EXPECT_EQ(d.base_color_texture.scale, glm::vec2(2.0f));  // the rest of the transform as before
+  EXPECT_EQ(d.emission_texture.texcoord, 0u);
+  EXPECT_EQ(d.normal_texture.texcoord, 1u);
+  EXPECT_NEAR(d.normal_texture.offset.x, 0.5f, 1e-6f);
+  EXPECT_EQ(d.clearcoat_normal_texture.texcoord, 1u);
+  // TEXCOORD_2, which octrace does not read: TEXCOORD_0 instead, and a warning that says so.
+  EXPECT_EQ(d.metallic_roughness_texture.texcoord, 0u);
+  bool warned = false;
+  for (const std::string& w : m.material_warnings) warned = warned || w.find("TEXCOORD_2") != std::string::npos;
+  EXPECT_TRUE(warned);
+  ASSERT_EQ(m.texcoords[1].size(), m.positions.size());
+}
+
+// An external OpenEXR image is read by read_exr as linear floats: not sRGB in the base
+// colour slot, values above 1 kept, through the child process; a corrupt one is an error
+// naming the model and the file.
+TEST(LoadMesh, GltfExternalExrImagesAreLinearFloats) {
+  ScratchDir dir("exr");
+  Image img(2, 1);
+  img.at(0, 0) = vec3(0.25f, 2.5f, 0.0f);
+  img.at(1, 0) = vec3(1.0f, 0.5f, 8.0f);
+  write_image(dir.write("t.exr", ""), img);
+  Mesh m = load_mesh(dir.write("exr.gltf", textured({{"uri", "t.exr"}}).dump()));
+  const TextureImage& image = image_of(m, material_named(m, "glass").desc.base_color_texture);
+  ASSERT_TRUE(image.is_float());
+  EXPECT_FALSE(image.srgb);
+  EXPECT_TRUE(image.rgba.empty());
+  EXPECT_EQ(image.rgba_float, (std::vector<float>{0.25f, 2.5f, 0.0f, 1.0f, 1.0f, 0.5f, 8.0f, 1.0f}));
+  dir.write("corrupt.exr", "not an EXR file");
+  const std::string corrupt = dir.write("corrupt.gltf", textured({{"uri", "corrupt.exr"}}).dump());
+  const std::string msg = load_error(corrupt);
+  expect_one_line_naming(msg, corrupt, "corrupt.exr");
+  EXPECT_NE(msg.find("cannot read EXR"), std::string::npos) << msg;
 }
 
 // glTF URIs are percent-encoded: "my%20logo.png" is the file "my logo.png".

@@ -71,8 +71,11 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
   std::vector<std::uint8_t> a(5 * 3 * 4), b(4 * 4 * 4);
   for (auto& v : a) v = static_cast<std::uint8_t>(u.next() * 256.0f);
   for (auto& v : b) v = static_cast<std::uint8_t>(u.next() * 256.0f);
-  TexturePack pack = pack_textures({TextureImage{"a", 5, 3, a, true, OT_WRAP_REPEAT, OT_WRAP_CLAMP},
-                                    TextureImage{"b", 4, 4, b, false, OT_WRAP_MIRROR, OT_WRAP_REPEAT}});
+  std::vector<float> c(3 * 5 * 4);  // linear floats beyond 1, as an EXR holds them
+  for (auto& v : c) v = 4.0f * u.next();
+  TexturePack pack = pack_textures({TextureImage{"a", 5, 3, a, true, OT_WRAP_REPEAT, OT_WRAP_CLAMP, {}},
+                                    TextureImage{"b", 4, 4, b, false, OT_WRAP_MIRROR, OT_WRAP_REPEAT, {}},
+                                    TextureImage{"c", 3, 5, {}, false, OT_WRAP_CLAMP, OT_WRAP_MIRROR, c}});
   std::span<const float> energy = ggx_energy_table();
 
   GLuint program = test::link_compute(check_shader_source());
@@ -115,7 +118,7 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
     const vec3 nz(0.0f, 0.0f, 1.0f);
     auto s = mf.pbr_sample(m, nz, vec3(ia), vec3(ib));
     auto e = ek.env_sample(vec2(ib));
-    gpu::TextureRef ref{std::uint32_t(i % 2), 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u};
+    gpu::TextureRef ref{std::uint32_t(i % 3), 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u};
     gpu::TextureRef none{OT_NO_TEXTURE, 0.0f, vec2(0.0f), vec2(1.0f), 0u, 0u},
         map{1u, 0.0f, vec2(0.0f), vec2(1.0f), 1u, 0u};
     gpu::PbrMaterial pm{vec4(1.0f), ref, vec3(0.0f), 1.0f, none, 0.7f,          1.5f, 0.0f,

@@ -3,12 +3,17 @@
 // environment (a Lambertian PBR sphere shows its albedo, a white metal 1 with the energy
 // compensation), the environment's orientation and rotation, importance sampling of a
 // one-texel sun against its exact irradiance, textured emission putting known texels where
-// they belong, cut-outs that camera and shadow rays pass, the accelerators agreeing, and
-// depth of field keeping the focal plane sharp.
+// they belong (PNG and EXR; glTF's wrap modes and texture transform), ray cones choosing
+// the mip level after a bounce, cut-outs that camera and shadow rays pass, the
+// accelerators agreeing, and depth of field keeping the focal plane sharp.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -186,6 +191,27 @@ TEST(PathtracePbr, TexturedEmissionPutsKnownTexelsWhereTheyBelong) {
   EXPECT_NEAR(texel(1, 1).x, 0.0f, 1e-3f);
 }
 
+// An EXR texture is linear (no sRGB decoding, even in an sRGB slot) and keeps values above
+// 1: an 8 x 4 image of 4 x 2 cells, each a colour that half floats hold exactly.
+TEST(PathtracePbr, ExrEmissionTexturePutsItsLinearTexelsWhereTheyBelong) {
+  auto d = temp_dir("exrquad");
+  const vec3 cells[8] = {{0.25f, 0.0f, 0.0f},   {0.0f, 3.5f, 0.0f}, {0.0f, 0.0f, 10.0f},     {0.5f, 0.5f, 0.5f},
+                         {0.75f, 1.5f, 0.125f}, {0.0f, 0.0f, 0.0f}, {2.0f, 0.0625f, 0.375f}, {6.0f, 6.0f, 6.0f}};
+  Image tex(8, 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) tex.at(x, y) = cells[(y / 2) * 4 + x / 2];
+  write_image(d / "t.exr", tex);
+  Scene s = scene_in(d, fmt::format(fmt::runtime(kScreenScene), R"({"type": "pbr", "base_color": [0, 0, 0],
+                                                     "emission": [1, 1, 1], "emission_texture": "t.exr"})"));
+  Image img = test::render(s, AccelKind::Octree, 4);
+  for (int ty = 0; ty < 2; ++ty) {
+    for (int tx = 0; tx < 4; ++tx) {
+      const vec3 got = img.at(cell_pixel(tx, ty).x, cell_pixel(tx, ty).y), want = cells[ty * 4 + tx];
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 1e-4f * (1.0f + want[c])) << tx << ", " << ty;
+    }
+  }
+}
+
 TEST(PathtracePbr, AlbedoAovIsTheTexturedBaseColour) {
   auto d = temp_dir("aovquad");
   write_texture(d / "t.png");
@@ -204,6 +230,270 @@ TEST(PathtracePbr, AlbedoAovIsTheTexturedBaseColour) {
   EXPECT_NEAR(at(0, 0).y, 0.0f, 1e-3f);
   EXPECT_NEAR(at(2, 0).z, 0.5f, 1e-3f);  // blue x 0.5
   EXPECT_NEAR(at(0, 1).x, 0.21586f, 2e-3f);
+}
+
+// A glTF quad in the plane z = 0 (x in [-1.2, 1.2], y in [-0.6, 0.6], facing +z) whose
+// emissive texture is write_texture's image (t.png beside it) with the sampler's wrap
+// modes and a texture transform; TEXCOORD_0 and TEXCOORD_1 are affine in x and y, each
+// given by its values at the top-left corner and its steps across the quad's width and
+// down its height.
+struct QuadUvs {
+  glm::vec2 top_left;
+  glm::vec2 across;  // uv(top right) - uv(top left)
+  glm::vec2 down;    // uv(bottom left) - uv(top left)
+  glm::vec2 at(float x, float y) const { return top_left + across * ((x + 1.2f) / 2.4f) + down * ((0.6f - y) / 1.2f); }
+};
+
+void write_gltf_quad(const std::filesystem::path& dir, const QuadUvs& uv0, const QuadUvs& uv1, int wrap_s, int wrap_t,
+                     const nlohmann::json& emissive_texture) {
+  std::string bin;
+  auto put = [&](std::initializer_list<float> values) {
+    for (float v : values) bin.append(reinterpret_cast<const char*>(&v), sizeof(v));
+  };
+  const float corners[4][2] = {{-1.2f, -0.6f}, {1.2f, -0.6f}, {1.2f, 0.6f}, {-1.2f, 0.6f}};
+  for (const auto& c : corners) put({c[0], c[1], 0.0f});
+  for (int i = 0; i < 4; ++i) put({0.0f, 0.0f, 1.0f});
+  for (const QuadUvs* uv : {&uv0, &uv1}) {
+    for (const auto& c : corners) {
+      const glm::vec2 t = uv->at(c[0], c[1]);
+      put({t.x, t.y});
+    }
+  }
+  for (std::uint16_t i : {0, 1, 2, 0, 2, 3}) bin.append(reinterpret_cast<const char*>(&i), sizeof(i));
+  std::ofstream(dir / "quad.bin", std::ios::binary) << bin;
+  using nlohmann::json;
+  json views = json::array(), accessors = json::array();
+  const std::pair<int, const char*> parts[4] = {{48, "VEC3"}, {48, "VEC3"}, {32, "VEC2"}, {32, "VEC2"}};
+  int offset = 0;
+  for (const auto& [bytes, type] : parts) {
+    views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
+    accessors.push_back({{"bufferView", views.size() - 1}, {"componentType", 5126}, {"count", 4}, {"type", type}});
+    offset += bytes;
+  }
+  accessors[0]["min"] = {-1.2, -0.6, 0};
+  accessors[0]["max"] = {1.2, 0.6, 0};
+  views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", 12}});
+  accessors.push_back({{"bufferView", 4}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}});
+  json doc = {{"asset", {{"version", "2.0"}}},
+              {"extensionsUsed", {"KHR_texture_transform"}},
+              {"buffers", {{{"byteLength", bin.size()}, {"uri", "quad.bin"}}}},
+              {"bufferViews", views},
+              {"accessors", accessors},
+              {"images", {{{"uri", "t.png"}}}},
+              {"samplers", {{{"wrapS", wrap_s}, {"wrapT", wrap_t}}}},
+              {"textures", {{{"source", 0}, {"sampler", 0}}}},
+              {"materials",
+               {{{"name", "screen"},
+                 {"emissiveFactor", {1, 1, 1}},
+                 {"emissiveTexture", emissive_texture},
+                 {"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0}}}}}},
+              {"meshes",
+               {{{"primitives",
+                  {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}, {"TEXCOORD_1", 3}}},
+                    {"indices", 4},
+                    {"material", 0}}}}}}},
+              {"nodes", {{{"mesh", 0}}}},
+              {"scenes", {{{"nodes", {0}}}}},
+              {"scene", 0}};
+  std::ofstream(dir / "quad.gltf") << doc.dump();
+}
+
+// write_texture's cells in linear colour (sRGB decoded; alpha is not used by emission).
+vec3 cell_colour(int cx, int cy) {
+  const float grey = 0.21586f;
+  const vec3 cells[8] = {{1, 0, 0},          {0, 1, 0}, {0, 0, 1}, {1, 1, 1},
+                         {grey, grey, grey}, {0, 0, 0}, {1, 1, 1}, {1, 1, 1}};
+  return cells[cy * 4 + cx];
+}
+
+constexpr int kWrapRepeat = 10497, kWrapClamp = 33071, kWrapMirror = 33648;
+
+// The cell (of n along the axis) that a texture coordinate in cells, c = uv * n, reads
+// under a wrap mode, or -1 where bilinear filtering may mix two cells (cells are 2 texels
+// wide: a lookup reads one cell alone in the middle half of it). `c` holds the values at a
+// pixel's corners: they must all read the same cell.
+int wrapped_cell(const std::array<float, 4>& c, int n, int wrap) {
+  int cell = -1;
+  for (float v : c) {
+    if (wrap == kWrapClamp) v = std::clamp(v, 0.25f, float(n) - 0.25f);  // the edge cells reach out
+    const float k = std::floor(v), f = v - k;
+    if (f < 0.25f || f > 0.75f) return -1;
+    int m = static_cast<int>(k);
+    if (wrap == kWrapRepeat) m = ((m % n) + n) % n;
+    if (wrap == kWrapMirror) {
+      m = ((m % (2 * n)) + 2 * n) % (2 * n);
+      m = m < n ? m : 2 * n - 1 - m;
+    }
+    if (cell != -1 && cell != m) return -1;
+    cell = m;
+  }
+  return cell;
+}
+
+// The quad of write_gltf_quad filling a 128 x 64 view from z = 5 (fov_y 15), rendered with
+// its emission alone. Every pixel whose four corners, taken through `uv` (the coordinates
+// the texture reads, transform applied), lie inside one cell must show that cell's colour.
+// Returns how many pixels were checked, how many of them with u or v outside [0, 1], and
+// how many of the 8 cells they showed.
+struct Checked {
+  int pixels = 0;
+  int wrong = 0;  // of those, pixels of another colour (the first five are reported)
+  int u_below = 0, u_above = 0, v_below = 0, v_above = 0;
+  int cells_seen = 0;
+};
+
+template <class Uv>
+Checked check_quad_texels(const std::filesystem::path& dir, int wrap_s, int wrap_t, Uv uv) {
+  Scene s = scene_in(dir, R"({
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 15},
+    "render": {"width": 128, "height": 64, "max_depth": 0},
+    "objects": [{"type": "mesh", "file": "quad.gltf"}]})");
+  Image img = test::render(s, AccelKind::Bvh, 4);
+  const float half_h = 5.0f * std::tan(glm::radians(7.5f)), half_w = 2.0f * half_h;
+  auto world = [&](float px, float py) {
+    return glm::vec2((px / 128.0f * 2.0f - 1.0f) * half_w, (1.0f - py / 64.0f * 2.0f) * half_h);
+  };
+  Checked out;
+  bool seen[8] = {};
+  for (int py = 0; py < 64; ++py) {
+    for (int px = 0; px < 128; ++px) {
+      std::array<float, 4> cu{}, cv{};
+      bool on_quad = true;
+      for (int k = 0; k < 4; ++k) {
+        const glm::vec2 p = world(float(px + (k & 1)), float(py + (k >> 1)));
+        on_quad = on_quad && std::abs(p.x) < 1.2f && std::abs(p.y) < 0.6f;
+        const glm::vec2 t = uv(p.x, p.y);
+        cu[static_cast<std::size_t>(k)] = 4.0f * t.x;
+        cv[static_cast<std::size_t>(k)] = 2.0f * t.y;
+      }
+      const int cx = wrapped_cell(cu, 4, wrap_s), cy = wrapped_cell(cv, 2, wrap_t);
+      if (!on_quad || cx < 0 || cy < 0) continue;
+      const vec3 want = cell_colour(cx, cy), got = img.at(px, py);
+      if (glm::any(glm::greaterThan(glm::abs(got - want), vec3(2e-3f))) && ++out.wrong <= 5) {
+        ADD_FAILURE() << "pixel " << px << ", " << py << ": (" << got.x << ", " << got.y << ", " << got.z
+                      << "), expected cell " << cx << ", " << cy << ": (" << want.x << ", " << want.y << ", " << want.z
+                      << ")";
+      }
+      ++out.pixels;
+      out.u_below += cu[0] < 0.0f ? 1 : 0;
+      out.u_above += cu[0] > 4.0f ? 1 : 0;
+      out.v_below += cv[0] < 0.0f ? 1 : 0;
+      out.v_above += cv[0] > 2.0f ? 1 : 0;
+      out.cells_seen += seen[cy * 4 + cx] ? 0 : 1;
+      seen[cy * 4 + cx] = true;
+    }
+  }
+  return out;
+}
+
+// The three glTF wrap modes on the driver: a quad whose uv runs from -1 to 2 across and
+// -0.5 to 1.5 down shows the texture repeated, mirrored, or its edge texels stretched.
+TEST(PathtracePbr, GltfWrapModesPutKnownTexelsBeyondTheEdges) {
+  const QuadUvs uv{{-1.0f, -0.5f}, {3.0f, 0.0f}, {0.0f, 2.0f}};
+  for (int wrap : {kWrapRepeat, kWrapMirror, kWrapClamp}) {
+    auto d = temp_dir(fmt::format("wrap{}", wrap));
+    write_texture(d / "t.png");
+    write_gltf_quad(d, uv, uv, wrap, wrap, {{"index", 0}});
+    const Checked c = check_quad_texels(d, wrap, wrap, [&](float x, float y) { return uv.at(x, y); });
+    EXPECT_EQ(c.wrong, 0) << wrap;
+    EXPECT_GT(c.pixels, 400) << wrap;
+    EXPECT_GT(std::min({c.u_below, c.u_above, c.v_below, c.v_above}), 20) << wrap;
+    EXPECT_EQ(c.cells_seen, 8) << wrap;
+  }
+}
+
+// KHR_texture_transform on the driver, with its own texCoord: the texture reads
+// TEXCOORD_1 (TEXCOORD_0 is constant, as the textureInfo names it), offset, rotated and
+// scaled as the extension defines: uv' = offset + R(rotation) (scale * uv).
+TEST(PathtracePbr, GltfTextureTransformPutsKnownTexelsWhereItSays) {
+  auto d = temp_dir("transform");
+  write_texture(d / "t.png");
+  const QuadUvs flat{{0.3f, 0.3f}, {0.0f, 0.0f}, {0.0f, 0.0f}}, uv{{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}};
+  const glm::vec2 offset(0.25f, -0.5f), scale(1.5f, 0.75f);
+  const float rotation = 0.5f;
+  write_gltf_quad(d, flat, uv, kWrapRepeat, kWrapRepeat,
+                  {{"index", 0},
+                   {"texCoord", 0},
+                   {"extensions",
+                    {{"KHR_texture_transform",
+                      {{"offset", {offset.x, offset.y}},
+                       {"rotation", rotation},
+                       {"scale", {scale.x, scale.y}},
+                       {"texCoord", 1}}}}}});
+  const Checked c = check_quad_texels(d, kWrapRepeat, kWrapRepeat, [&](float x, float y) {
+    const glm::vec2 t = scale * uv.at(x, y);
+    return offset + glm::vec2(std::cos(rotation) * t.x + std::sin(rotation) * t.y,
+                              -std::sin(rotation) * t.x + std::cos(rotation) * t.y);
+  });
+  EXPECT_EQ(c.wrong, 0);
+  EXPECT_GT(c.pixels, 400);
+  EXPECT_EQ(c.cells_seen, 8);
+}
+
+// A 512 x 512 sRGB texture, white where inside(x, y), else black.
+template <class F>
+void write_mask(const std::filesystem::path& file, F inside) {
+  const int n = 512;
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(n) * n);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) px[static_cast<std::size_t>(y) * n + x] = inside(x, y) ? 255 : 0;
+  ASSERT_TRUE(stbi_write_png(file.c_str(), n, n, 1, px.data(), n));
+}
+
+// A Lambertian floor 16 x 16 wide (a texture of 512 texels: 32 a unit) under a uniform sky
+// of radiance 1, with a small diffuse card facing down at height 1 (and `more` objects).
+// The camera looks at the card from below (every path then reaches the floor after one
+// diffuse bounce) or at the floor from above. Returns the pixels' mean and standard
+// deviation.
+struct Spread {
+  double mean, sd;
+};
+
+Spread floor_seen(const std::string& name, const std::string& floor, bool through_card, int spp,
+                  const std::string& more = "") {
+  auto d = temp_dir(name);
+  write_env(d / "white.pfm", 16, 8, [](int, int) { return vec3(1.0f); });
+  write_mask(d / "checker.png", [](int x, int y) { return (x / 8 + y / 8) % 2 == 1; });  // squares of 8 texels
+  write_mask(d / "square.png", [](int x, int y) { return std::abs(x - 256) < 64 && std::abs(y - 256) < 64; });
+  const char* camera = through_card ? R"("position": [0, 0.5, 0], "look_at": [0, 1, 0], "up": [0, 0, -1], "fov_y": 40)"
+                                    : R"("position": [3, 1, 3], "look_at": [3, 0, 3], "up": [0, 0, -1], "fov_y": 40)";
+  Scene s = scene_in(d, fmt::format(R"({{
+    "camera": {{{0}}},
+    "render": {{"width": 48, "height": 48, "max_depth": 2}},
+    "environment": {{"file": "white.pfm"}},
+    "materials": {{"floor": {1}, "card": {{"albedo": [0.8, 0.8, 0.8]}},
+                  "white": {{"type": "pbr", "metallic": 0, "ior": 1}}}},
+    "objects": [{{"type": "quad", "origin": [-8, 0, -8], "edge_u": [0, 0, 16], "edge_v": [16, 0, 0], "material": "floor"}},
+                {{"type": "quad", "origin": [-0.25, 1, -0.25], "edge_u": [0.5, 0, 0], "edge_v": [0, 0, 0.5], "material": "card"}}{2}]}})",
+                                    camera, floor, more));
+  const test::Stats st = region_stats(test::render(s, AccelKind::Octree, spp), 0, 0, 48, 48);
+  return {st.mean, st.standard_error * std::sqrt(48.0 * 48.0 - 1.0)};
+}
+
+// Ray cones choose the mip level after a bounce, and only then. Seen by the camera (a cone
+// of zero width), a checker of 8-texel squares shows its black and white texels. Seen from
+// the card, after a diffuse bounce (the cone's spread grows by 1 radian), the footprint on
+// the floor spans a unit (32 texels, mip level 5) or more, where that checker has averaged
+// to grey: the card shows what it shows over a plain grey floor, with no more spread (its
+// pixels' spread grows by 7 % with mip levels two lower, by 40 % with three, by 150 % at
+// level 0). And a white square 4 units wide (128 texels) under the card, on black, shows
+// 0.82 of what a white quad of that size on a black floor shows: the cone blurs its edges
+// (0.47 with mip levels one higher; 0.09 at the coarsest level, the image's mean).
+TEST(PathtracePbr, RayConesPickTheMipLevelAfterABounce) {
+  const std::string lambert = R"({"type": "pbr", "metallic": 0, "ior": 1, )";
+  const Spread direct = floor_seen("cone_direct", lambert + R"("base_color_texture": "checker.png"})", false, 16);
+  EXPECT_NEAR(direct.mean, 0.5, 0.05);
+  EXPECT_GT(direct.sd, 0.35) << "the checker seen directly: squares 16 pixels wide, not a grey";
+  const Spread grey = floor_seen("cone_grey", lambert + R"("base_color": [0.5, 0.5, 0.5]})", true, 1);
+  const Spread fine = floor_seen("cone_fine", lambert + R"("base_color_texture": "checker.png"})", true, 1);
+  EXPECT_NEAR(fine.mean, grey.mean, 0.03 * grey.mean);
+  EXPECT_LT(fine.sd, 1.1 * grey.sd) << "the checker after a bounce, beside a grey floor";
+  const Spread quad = floor_seen("cone_quad", lambert + R"("base_color": [0, 0, 0]})", true, 4,
+                                 R"(, {"type": "quad", "origin": [-2, 0.001, -2], "edge_u": [0, 0, 4],
+                                       "edge_v": [4, 0, 0], "material": "white"})");
+  const Spread square = floor_seen("cone_square", lambert + R"("base_color_texture": "square.png"})", true, 4);
+  EXPECT_GT(square.mean, 0.65 * quad.mean) << "a white square after a bounce, beside a white quad";
+  EXPECT_LT(square.mean, 1.02 * quad.mean) << "a white square after a bounce, beside a white quad";
 }
 
 // A floor lit by a quad lamp above, with a cut-out card between them, seen from above.

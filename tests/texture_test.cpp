@@ -2,7 +2,9 @@
 // C++ compilation. Known texels land where uv says (glTF's top-left origin), sRGB is
 // decoded before filtering, the three wrap modes and KHR_texture_transform hold, mip
 // levels are the box-filtered averages (odd sizes too, sRGB averaged in linear), lod
-// picks and blends levels, byte counts add up, and bad input is an ot::Error naming it.
+// picks and blends levels, byte counts add up, EXR and HDR files are linear floats packed
+// as halves, and bad input is an ot::Error naming it.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 
@@ -10,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
+#include "image/image.h"
 #include "image/texture.h"
 #include "scene/material_kernels.h"
 #include "support/error_message.h"
@@ -209,6 +212,74 @@ TEST(Texture, ReadsPngAndJpegFiles) {
     EXPECT_EQ(t.rgba[3], 255) << name;  // opaque alpha added
   }
   std::filesystem::remove_all(dir);
+}
+
+// EXR (through read_exr) and Radiance HDR (through stb) files are float textures: linear,
+// not sRGB even when asked, values above 1 kept.
+TEST(Texture, ReadsExrAndHdrFilesAsLinearFloats) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "octrace_texture_float";
+  std::filesystem::create_directories(dir);
+  Image img(3, 2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x) img.at(x, y) = vec3(0.25f * float(x + 1), 3.5f * float(y), 0.125f);
+  write_image(dir / "t.exr", img);
+  std::vector<float> rgb;
+  for (const vec3& p : img.pixels) rgb.insert(rgb.end(), {p.x, p.y, p.z});
+  ASSERT_TRUE(stbi_write_hdr((dir / "t.hdr").c_str(), 3, 2, 3, rgb.data()));
+  for (const char* name : {"t.exr", "t.hdr"}) {
+    TextureImage t = read_texture(dir / name, true);
+    ASSERT_TRUE(t.is_float()) << name;
+    EXPECT_TRUE(t.rgba.empty()) << name;
+    EXPECT_FALSE(t.srgb) << name;
+    ASSERT_EQ(t.width, 3);
+    ASSERT_EQ(t.height, 2);
+    const float* last = &t.rgba_float[(1 * 3 + 2) * 4];                   // texel (2, 1)
+    const float tolerance = std::string(name) == "t.exr" ? 0.0f : 0.02f;  // RGBE keeps 8 bits of mantissa
+    EXPECT_NEAR(last[0], 0.75f, tolerance * 0.75f) << name;
+    EXPECT_NEAR(last[1], 3.5f, tolerance * 3.5f) << name;
+    EXPECT_NEAR(last[2], 0.125f, tolerance) << name;
+    EXPECT_EQ(last[3], 1.0f) << name;
+  }
+  // Bad EXR files are errors naming them; one larger than the limit is refused before its pixels are read.
+  std::ofstream(dir / "corrupt.exr") << "not an EXR";
+  EXPECT_NE(test::error_message([&] { read_texture(dir / "corrupt.exr", false); }).find("corrupt.exr: cannot read EXR"),
+            std::string::npos);
+  EXPECT_NE(test::error_message([&] { read_texture(dir / "missing.exr", false); }).find("missing.exr: cannot read EXR"),
+            std::string::npos);
+  write_image(dir / "wide.exr", Image(kMaxTextureSize + 1, 1));
+  const std::string wide = test::error_message([&] { read_texture(dir / "wide.exr", false); });
+  EXPECT_NE(wide.find(fmt::format("wide.exr: image is {}x1, larger than {}", kMaxTextureSize + 1, kMaxTextureSize)),
+            std::string::npos)
+      << wide;
+  std::filesystem::remove_all(dir);
+}
+
+// Float texels are packed as RGBA16F (two words each), read back linear whatever the sRGB
+// flag, averaged by the same box filter, and clamped to half's range.
+TEST(Texture, FloatTexturesArePackedAsHalves) {
+  TextureImage f;
+  f.name = "test.exr";
+  f.width = 2;
+  f.height = 1;
+  f.srgb = true;  // ignored for floats
+  f.wrap_s = f.wrap_t = OT_WRAP_CLAMP;
+  f.rgba_float = {0.25f, 3.5f, 0.0f, 1.0f, 10.0f, 1e6f, -2.0f, std::nanf("")};
+  std::vector<u8> a(4 * 4 * 4, 7);
+  Packed p({image_of(4, 4, a), f});
+  ASSERT_EQ(p.pack.textures.size(), 2u);
+  EXPECT_EQ(p.pack.textures[1].flags, OT_TEXTURE_HALF);
+  EXPECT_EQ(p.pack.textures[1].offset, 21u);              // after 21 RGBA8 texels
+  EXPECT_EQ(p.pack.texels.size(), 21u + 2u * (2u + 1u));  // levels 2 x 1 and 1 x 1, two words a texel
+  EXPECT_EQ(p.pack.bytes(), p.pack.texels.size() * 4 + 2 * sizeof(gpu::TextureDesc));
+  EXPECT_EQ(p.at(vec2(0.25f, 0.5f), 0.0f, 1), vec4(0.25f, 3.5f, 0.0f, 1.0f));
+  EXPECT_EQ(p.at(vec2(0.75f, 0.5f), 0.0f, 1), vec4(10.0f, 65504.0f, 0.0f, 0.0f));  // clamped; NaN is 0
+  const vec4 mean = p.at(vec2(0.5f, 0.5f), 1.0f, 1);                               // level 1: the box average
+  EXPECT_NEAR(mean.x, 5.125f, 1e-3f);
+  EXPECT_NEAR(p.at(vec2(0.25f, 0.5f), 0.0f, 0).x, 7.0f / 255.0f, 1e-6f);  // the RGBA8 texture before it is unchanged
+  const auto levels = build_float_mip_chain(f);
+  ASSERT_EQ(levels.size(), 2u);
+  EXPECT_FLOAT_EQ(levels[1][0], 5.125f);
+  EXPECT_NE(test::error_message([&] { build_mip_chain(f); }).find("test.exr"), std::string::npos);
 }
 
 }  // namespace

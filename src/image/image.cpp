@@ -10,8 +10,10 @@
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <memory>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -163,17 +165,25 @@ Image read_pfm(const std::filesystem::path& file) {
   return image;
 }
 
-Image read_exr(const std::filesystem::path& file, const std::string& layer, std::string_view channels) {
+Image read_exr(const std::filesystem::path& file, const std::string& layer, std::string_view channels, int max_side) {
+  std::unique_ptr<Imf::InputFile> in;
   try {
-    Imf::InputFile in(file.c_str());
-    Imath::Box2i dw = in.header().dataWindow();
-    int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    Image image(w, h);
+    in = std::make_unique<Imf::InputFile>(file.c_str());
+  } catch (const std::exception& ex) {
+    throw Error(file.string(), std::string("cannot read EXR: ") + ex.what());
+  }
+  const Imath::Box2i dw = in->header().dataWindow();
+  const std::int64_t w = std::int64_t{dw.max.x} - dw.min.x + 1, h = std::int64_t{dw.max.y} - dw.min.y + 1;
+  if (w <= 0 || h <= 0) throw Error(file.string(), fmt::format("EXR data window is {}x{}", w, h));
+  if (w > max_side || h > max_side)
+    throw Error(file.string(), fmt::format("image is {}x{}, larger than {} pixels on a side", w, h, max_side));
+  try {
+    Image image(static_cast<int>(w), static_cast<int>(h));
     Imf::FrameBuffer fb;
     insert_slices(fb, layer, channels, image,
                   static_cast<std::ptrdiff_t>(dw.min.x) + static_cast<std::ptrdiff_t>(dw.min.y) * w);
-    in.setFrameBuffer(fb);
-    in.readPixels(dw.min.y, dw.max.y);
+    in->setFrameBuffer(fb);
+    in->readPixels(dw.min.y, dw.max.y);
     return image;
   } catch (const std::exception& ex) {
     throw Error(file.string(), std::string("cannot read EXR: ") + ex.what());

@@ -54,8 +54,10 @@ std::string image_extension(const std::filesystem::path& file);
 
 Image read_pfm(const std::filesystem::path& file);
 // The RGB channels, or those of a layer ("albedo" with "RGB": albedo.R, albedo.G, albedo.B
-// into x, y, z; a missing channel reads as 0).
-Image read_exr(const std::filesystem::path& file, const std::string& layer = "", std::string_view channels = "RGB");
+// into x, y, z; a missing channel reads as 0). An image larger than max_side on a side is
+// an error before its pixels are read.
+Image read_exr(const std::filesystem::path& file, const std::string& layer = "", std::string_view channels = "RGB",
+               int max_side = 65536);
 Image read_image(const std::filesystem::path& file);  // .pfm, .exr, .hdr, .png
 
 }  // namespace ot

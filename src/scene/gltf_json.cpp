@@ -62,6 +62,32 @@ bool fold_emissive_strength(json& doc) {
   return changed;
 }
 
+// KHR_texture_transform's texCoord overrides its textureInfo's texCoord; the importer reads
+// only the textureInfo's. Every object under a material (the textureInfos of the core
+// material and of its extensions) that has the extension with a texCoord gets that
+// texCoord as its own. textureInfos lie at most 4 levels below the materials array (a
+// material, its extensions, one extension, its texture): deeper values are not visited.
+bool fold_texcoord_override(json& j, int depth) {
+  bool changed = false;
+  if ((!j.is_array() && !j.is_object()) || depth > 6) return false;
+  for (json& e : j) changed = fold_texcoord_override(e, depth + 1) || changed;  // an object's values
+  if (j.is_array()) return changed;
+  auto ext = j.find("extensions");
+  if (ext == j.end() || !ext->is_object()) return changed;
+  auto transform = ext->find("KHR_texture_transform");
+  if (transform == ext->end() || !transform->is_object()) return changed;
+  auto texcoord = transform->find("texCoord");
+  if (texcoord == transform->end() || !texcoord->is_number_unsigned()) return changed;
+  if (j.value("texCoord", json()) == *texcoord) return changed;
+  j["texCoord"] = *texcoord;
+  return true;
+}
+
+bool fold_texcoord_overrides(json& doc) {
+  auto materials = doc.find("materials");
+  return materials != doc.end() && materials->is_array() && fold_texcoord_override(*materials, 0);
+}
+
 void count_colors(const json& doc, GltfJsonFacts& facts) {
   auto meshes = doc.find("meshes");
   auto accessors = doc.find("accessors");
@@ -105,7 +131,8 @@ GltfJsonFacts inspect_gltf_json(const std::string& bytes, bool glb) {
   if (doc.is_discarded() || !doc.is_object()) return facts;
   facts.parsed = true;
   count_colors(doc, facts);
-  if (!fold_emissive_strength(doc)) return facts;
+  const bool strength = fold_emissive_strength(doc);
+  if (!fold_texcoord_overrides(doc) && !strength) return facts;
   std::string text = doc.dump();
   if (!glb) {
     facts.rewritten = std::move(text);

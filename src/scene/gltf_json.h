@@ -1,8 +1,10 @@
 // What the mesh importer (assimp 5.2) does not take from a glTF 2.0 file's JSON, read here
-// from the JSON itself: KHR_materials_emissive_strength, which the importer ignores, is
-// folded into the material's emissiveFactor in a rewritten copy of the file that the
-// importer reads instead; and the component count of COLOR_0 accessors, since the importer
-// gives RGB colours an alpha of 0 rather than glTF's 1.
+// from the JSON itself. In a rewritten copy of the file that the importer reads instead:
+// KHR_materials_emissive_strength, which the importer ignores, is folded into the
+// material's emissiveFactor; and KHR_texture_transform's texCoord, which the importer
+// drops, becomes its textureInfo's texCoord (which it overrides). And the component count
+// of COLOR_0 accessors, since the importer gives RGB colours an alpha of 0 rather than
+// glTF's 1.
 #pragma once
 #include <cstddef>
 #include <string>

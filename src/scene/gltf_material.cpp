@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "image/image.h"
 
 namespace ot {
 namespace {
@@ -101,7 +102,7 @@ std::int32_t GltfImages::index(const std::string& source, bool srgb, std::uint32
     image = load(source);
     decoded_[source] = static_cast<std::int32_t>(images_.size());
   }
-  image.srgb = srgb;
+  image.srgb = srgb && !image.is_float();
   image.wrap_s = wrap_s;
   image.wrap_t = wrap_t;
   const auto i = static_cast<std::int32_t>(images_.size());
@@ -153,6 +154,7 @@ TextureImage GltfImages::load_external(const std::string& source) const {
   if (!std::filesystem::is_regular_file(file, ec))
     throw Error(model_, fmt::format("texture {} not found", file.string()));
   try {
+    if (image_extension(file) == ".exr") return read_texture(file, false);  // read_exr checks the size first
     std::string bytes = read_whole_file(file, "cannot open texture");
     std::span<const std::uint8_t> view(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
     check_declared_size(view, model_, file.string());

@@ -17,8 +17,9 @@
 namespace ot {
 
 // The images of one file's textures: embedded ("*N", aiScene::mTextures) or files relative
-// to the model's folder. Throws ot::Error naming the model and the texture ("image N" or
-// its file) when one is missing, cannot be decoded or is larger than kMaxTextureSize.
+// to the model's folder (read_texture's formats: an .exr file through read_exr). Throws
+// ot::Error naming the model and the texture ("image N" or its file) when one is missing,
+// cannot be decoded or is larger than kMaxTextureSize.
 class GltfImages {
 public:
   GltfImages(const aiScene& scene, const std::string& model, std::vector<TextureImage>& images)

@@ -233,6 +233,7 @@ void put_image(Writer& w, const TextureImage& image) {
   w.put(image.wrap_s);
   w.put(image.wrap_t);
   w.put_vector(image.rgba);
+  w.put_vector(image.rgba_float);
 }
 
 TextureImage get_image(Reader& r) {
@@ -246,7 +247,10 @@ TextureImage get_image(Reader& r) {
   r.expect(image.width > 0 && image.height > 0 && image.width <= kMaxTextureSize && image.height <= kMaxTextureSize);
   r.expect(image.wrap_s <= OT_WRAP_MIRROR && image.wrap_t <= OT_WRAP_MIRROR);
   image.rgba = r.get_vector<std::uint8_t>();
-  r.expect(image.rgba.size() == std::size_t(image.width) * std::size_t(image.height) * 4);
+  image.rgba_float = r.get_vector<float>();
+  const std::size_t n = std::size_t(image.width) * std::size_t(image.height) * 4;
+  r.expect(image.is_float() ? image.rgba.empty() && image.rgba_float.size() == n && !image.srgb
+                            : image.rgba.size() == n);
   return image;
 }
 
@@ -255,7 +259,8 @@ TextureImage get_image(Reader& r) {
 std::size_t answer_bytes(const Mesh& m) {
   std::size_t n = 4096 + m.positions.size() * (2 * sizeof(vec3) + 2 * sizeof(glm::vec2) + 2 * sizeof(glm::vec4)) +
                   m.faces.size() * (sizeof(glm::uvec3) + 4) + m.materials.size() * (sizeof(PbrDesc) + 256);
-  for (const TextureImage& image : m.images) n += image.rgba.size() + image.name.size() + 64;
+  for (const TextureImage& image : m.images)
+    n += image.rgba.size() + image.rgba_float.size() * sizeof(float) + image.name.size() + 64;
   return n;
 }
 
@@ -275,6 +280,7 @@ std::string serialize_mesh(Mesh&& m) {
   for (TextureImage& image : m.images) {
     put_image(w, image);
     std::vector<std::uint8_t>().swap(image.rgba);
+    std::vector<float>().swap(image.rgba_float);
   }
   w.put<std::uint64_t>(m.materials.size());
   for (const MeshMaterial& mm : m.materials) {

@@ -19,6 +19,7 @@
 //                alpha_mode opaque | mask | blend [opaque]; alpha_cutoff in [0,1] [0.5];
 //                normal_scale [1]; base_color_texture, metallic_roughness_texture,
 //                normal_texture, emission_texture: image files relative to the scene file
+//                (stb's formats, .hdr, .exr; HDR and EXR are linear in every slot)
 //   objects      sphere: center, radius (0..1e5], material
 //                quad: origin, edge_u, edge_v, material
 //                mesh: file, material [the file's own], transform {scale (number or

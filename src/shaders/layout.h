@@ -230,16 +230,19 @@ struct EnvironmentParams {
 };
 
 // Textures (image/texture.h packs them, texture.glsl reads them): every level of every
-// texture in one buffer of RGBA8 texels (r in the low byte), level after level, each row-major
-// with the image's top row first (glTF's uv (0, 0) is its top-left corner).
+// texture in one buffer of 32-bit words, level after level, each row-major with the
+// image's top row first (glTF's uv (0, 0) is its top-left corner). A texel is one word of
+// RGBA8 (r in the low byte), or two of RGBA16F (OT_TEXTURE_HALF: r and g in the first
+// word, b and a in the second, each half in GLSL's packHalf2x16 order).
 #define OT_WRAP_REPEAT 0u
 #define OT_WRAP_CLAMP 1u
 #define OT_WRAP_MIRROR 2u
-#define OT_TEXTURE_SRGB 1u  // TextureDesc.flags: rgb holds sRGB-encoded values (alpha is linear)
+#define OT_TEXTURE_SRGB 1u  // TextureDesc.flags: RGBA8 whose rgb is sRGB-encoded (alpha is linear)
+#define OT_TEXTURE_HALF 2u  // TextureDesc.flags: RGBA16F texels, linear (never with OT_TEXTURE_SRGB)
 #define OT_NO_TEXTURE 0xffffffffu
 
 struct TextureDesc {
-  uint offset;  // the first texel of level 0
+  uint offset;  // the first word of level 0
   uint width;   // of level 0; level l is max(1, width >> l) x max(1, height >> l)
   uint height;
   uint levels;

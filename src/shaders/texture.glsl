@@ -1,14 +1,15 @@
 // Texture lookups without bindless textures or samplers (GL 4.3): every texture and mip
-// level lives in one buffer of RGBA8 texels, described by TextureDesc (layout.h); filtering
-// is done here. Shared by GLSL and the C++ tests; reads `texels[]` (uint) and `textures[]`
-// (TextureDesc), which GLSL declares in texture_buffers.glsl and the C++ mirror holds as
-// members (material_kernels.h).
+// level lives in one buffer of RGBA8 (or RGBA16F) texels, described by TextureDesc
+// (layout.h); filtering is done here. Shared by GLSL and the C++ tests; reads `texels[]`
+// (uint) and `textures[]` (TextureDesc), which GLSL declares in texture_buffers.glsl and
+// the C++ mirror holds as members (material_kernels.h).
 // - uv as glTF defines it: (0, 0) is the image's top-left corner, v grows downwards; texel
 //   (x, y) covers [x, x + 1) / width by [y, y + 1) / height; texel centres are at + 0.5.
 // - wrap modes per axis: repeat, clamp to edge, mirrored repeat (OT_WRAP_*).
 // - sRGB textures (OT_TEXTURE_SRGB: base colour, emission) are decoded to linear per texel,
-//   before any filtering; others (metallic-roughness: G roughness, B metallic; normals)
-//   are returned as stored, in [0, 1].
+//   before any filtering; other RGBA8 ones (metallic-roughness: G roughness, B metallic;
+//   normals) are returned as stored, in [0, 1]; RGBA16F ones (OT_TEXTURE_HALF: EXR and
+//   Radiance HDR images) are linear, as stored.
 // - tex_sample(ref, uv, lod): KHR_texture_transform applied to uv, then trilinear
 //   filtering between the two mip levels around the explicit lod (0: full resolution;
 //   clamped to the chain), each level bilinear.
@@ -25,11 +26,14 @@ float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : pow((c + 0.0
 
 uvec2 tex_level_size(TextureDesc t, uint level) { return uvec2(max(t.width >> level, 1u), max(t.height >> level, 1u)); }
 
+// 32-bit words per texel: 1 (RGBA8) or 2 (RGBA16F).
+uint tex_words(TextureDesc t) { return (t.flags & OT_TEXTURE_HALF) != 0u ? 2u : 1u; }
+
 uint tex_level_offset(TextureDesc t, uint level) {
   uint offset = t.offset;
   for (uint l = 0u; l < level; ++l) {
     uvec2 s = tex_level_size(t, l);
-    offset += s.x * s.y;
+    offset += s.x * s.y * tex_words(t);
   }
   return offset;
 }
@@ -49,7 +53,12 @@ int tex_wrap(int i, int n, uint mode) {
 vec4 tex_fetch(TextureDesc t, uint offset, uvec2 size, ivec2 p) {
   uint x = uint(tex_wrap(p.x, int(size.x), t.wrap_s));
   uint y = uint(tex_wrap(p.y, int(size.y), t.wrap_t));
-  vec4 c = unpackUnorm4x8(texels[offset + y * size.x + x]);
+  uint i = y * size.x + x;
+  if ((t.flags & OT_TEXTURE_HALF) != 0u) {
+    uint at = offset + 2u * i;
+    return vec4(unpackHalf2x16(texels[at]), unpackHalf2x16(texels[at + 1u]));
+  }
+  vec4 c = unpackUnorm4x8(texels[offset + i]);
   if ((t.flags & OT_TEXTURE_SRGB) != 0u) c = vec4(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z), c.w);
   return c;
 }

@@ -43,7 +43,7 @@ void main() {
   EnvSample e = env_sample(b.xy);
   check_out[7u * i + 3u] = vec4(e.dir, e.pdf);
   check_out[7u * i + 4u] = vec4(env_eval(c.xyz).xy, env_pdf(c.xyz), e.radiance.z);
-  TextureRef ref = TextureRef(i % 2u, 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u);
+  TextureRef ref = TextureRef(i % 3u, 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u);
   check_out[7u * i + 5u] = tex_sample(ref, 3.0f * b.xy - vec2(1.0f), 3.0f * b.z, vec4(0.0f));
   TextureRef none = TextureRef(OT_NO_TEXTURE, 0.0f, vec2(0.0f), vec2(1.0f), 0u, 0u);
   TextureRef map = TextureRef(1u, 0.0f, vec2(0.0f), vec2(1.0f), 1u, 0u);
