@@ -161,7 +161,9 @@ TEST_P(RenderWithEachSampler, ACloseLargeLightIsSampledBySolidAngle) {
   test::Stats st = region_stats(render(q, AccelKind::Octree, spp), 0, 0, 8, 8);
   expect_converges(st, 0.6 / M_PI * polygon_irradiance(target, {0, 1, 0}, quad, 4.0), "close quad light");
   const double spread_per_sample = st.standard_error * 8.0 * std::sqrt(double(spp)) / st.mean;
-  if (GetParam() == SamplerKind::Independent) EXPECT_LT(spread_per_sample, 0.6);
+  if (GetParam() == SamplerKind::Independent) {
+    EXPECT_LT(spread_per_sample, 0.6);
+  }
 }
 
 TEST_P(RenderWithEachSampler, LightsEmitFromTheirFrontOnly) {
