@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # octrace view end to end on a virtual X server (CTest runs this under xvfb-run): real
-# input events from xdotool -- F1, a click, a drag, P, a resize, R, Esc -- against a scene
+# input events from xdotool -- F1, a click, a drag, P, a resize, F, R, Esc -- against a scene
 # of known geometry (a red sphere before a grey wall, seen head-on); checks the viewer's
 # log of actions (--verbose), the screenshot file and the window's pixels (ImageMagick's
 # import). Also: without a display, or with bad input, one error line and exit 1; a
@@ -160,6 +160,15 @@ wait_log "^view: converged at 4 spp" 3 || finish
 import -window "$wid" resized.png
 [ "$(identify -format %wx%h resized.png)" = "560x360" ] || fail "resized capture is $(identify -format %wx%h resized.png)"
 is_grey resized.png 500 300 40 40 || fail "the resized window is not filled: $(rgb resized.png 500 300 40 40)"
+
+# F puts the lens's focal plane through what is under the cursor: the wall (z = -1) lies
+# 6 before the eye (z = 5) along the view; the moved sphere's front at the centre 4.4-4.8.
+xdotool mousemove --window "$wid" 20 20 key --window "$wid" f
+wait_log "^view: focus at 6 on 0: quad$" || finish
+xdotool mousemove --window "$wid" 280 180 key --window "$wid" f
+wait_log "^view: focus at .* on 1: sphere$" || finish
+fz=$(sed -n 's/^view: focus at \([0-9.]*\) on 1: sphere$/\1/p' log.txt | tail -1)
+awk -v z="$fz" 'BEGIN { exit !(z > 4.4 && z < 4.8) }' || fail "focus on the sphere at $fz, expected 4.4-4.8"
 
 # R resets the samples; Esc quits with status 0.
 xdotool key --window "$wid" r
