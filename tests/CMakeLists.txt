@@ -12,6 +12,12 @@ target_compile_definitions(octrace_test_support PUBLIC
   OCTRACE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets/models"
   OCTRACE_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
   OCTRACE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# Every test file includes GoogleTest: its header is parsed once, here, and each test
+# target reuses it (octrace_test).
+target_precompile_headers(octrace_test_support PRIVATE <gtest/gtest.h>)
+function(octrace_test target)
+  target_precompile_headers(${target} REUSE_FROM octrace_test_support)
+endfunction()
 
 # CPU-side tests (also run under AddressSanitizer + UBSan: the asan preset).
 add_executable(octrace_cpu_tests
@@ -41,6 +47,7 @@ add_executable(octrace_cpu_tests
   pbr_material_test.cpp
 )
 target_link_libraries(octrace_cpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main PkgConfig::STB)
+octrace_test(octrace_cpu_tests)
 gtest_discover_tests(octrace_cpu_tests PROPERTIES LABELS cpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
 # The fuzzers' kept corpora and crashers, and the bad files of tests/data/bad, through the
@@ -67,6 +74,7 @@ if(NOT OCTRACE_SANITIZE)
   )
   target_link_libraries(octrace_gpu_tests PRIVATE octrace_test_support octrace_render GTest::gtest_main PkgConfig::STB)
   target_compile_definitions(octrace_gpu_tests PRIVATE OCTRACE_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+  octrace_test(octrace_gpu_tests)
   gtest_discover_tests(octrace_gpu_tests PROPERTIES LABELS gpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 
   # Every shader program variant, expanded as the driver sees it, through glslangValidator.
@@ -136,10 +144,12 @@ if(OCTRACE_BUILD_VIEWER)
     viewer_tile_plan_test.cpp
   )
   target_link_libraries(octrace_viewer_tests PRIVATE octrace_viewer octrace_test_support GTest::gtest_main)
+  octrace_test(octrace_viewer_tests)
   gtest_discover_tests(octrace_viewer_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
   if(NOT OCTRACE_SANITIZE)
     add_executable(octrace_viewer_gpu_tests gpu_fixture.cpp viewer_display_test.cpp)
     target_link_libraries(octrace_viewer_gpu_tests PRIVATE octrace_viewer octrace_test_support GTest::gtest_main)
+    octrace_test(octrace_viewer_gpu_tests)
     gtest_discover_tests(octrace_viewer_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
     find_program(XVFB_RUN xvfb-run)
     find_program(XDOTOOL xdotool)
@@ -159,6 +169,7 @@ endif()
 # quick octree sweep end to end on the GPU, checked for structure, not speed.
 add_executable(octrace_bench_tests bench_unit_test.cpp image_metrics_test.cpp)
 target_link_libraries(octrace_bench_tests PRIVATE octrace_bench octrace_test_support GTest::gtest_main)
+octrace_test(octrace_bench_tests)
 gtest_discover_tests(octrace_bench_tests PROPERTIES LABELS cpu SKIP_REGULAR_EXPRESSION "octrace-test: unavailable asset: " DISCOVERY_TIMEOUT 60)
 if(NOT OCTRACE_SANITIZE)
   add_test(NAME bench.quick

@@ -21,7 +21,7 @@
 namespace ot {
 namespace {
 
-std::string data(const char* name) { return std::string(OCTRACE_TEST_DATA_DIR) + "/" + name; }
+std::string data(const char* name) { return OCTRACE_TEST_DATA_DIR "/" + std::string(name); }
 
 TEST(LoadMesh, ObjCounts) {
   EXPECT_EQ(load_mesh(test::asset("bunny/bunny_336.obj")).faces.size(), 336u);

@@ -5,7 +5,9 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/app SYMBOLIC)
 add_executable(octrace
   main.cpp commands.cpp options.cpp progress.cpp stop_signal.cpp
   cmd_render.cpp cmd_stats.cpp cmd_raycast.cpp cmd_merge.cpp cmd_merge_status.cpp cmd_shaders.cpp cmd_bench.cpp)
-set_target_properties(octrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/src)
+# Every file here includes CLI11, whose header-only parse and code cost seconds a file: the
+# unity build compiles the files in two units instead of thirteen.
+set_target_properties(octrace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/src UNITY_BUILD ON)
 target_include_directories(octrace PRIVATE ${root})
 target_link_libraries(octrace PRIVATE octrace_render octrace_bench CLI11::CLI11)
 if(OCTRACE_BUILD_VIEWER)
