@@ -36,6 +36,7 @@ git ls-files -co --exclude-standard -z | tar --null -T - -cf - | tar -xf - -C "$
 mkdir -p "$scratch/assets"
 ln -sfn "$PWD/assets/models" "$scratch/assets/models"
 export CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER:-ccache} CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD/..}
+export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros}  # caches the precompiled header's users
 (cd "$scratch" && cmake --preset release > /dev/null) || { echo "mutate: configure failed" >&2; exit 1; }
 
 caught=0 missed=0 broken=0

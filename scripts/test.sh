@@ -14,8 +14,9 @@ scripts/install-deps.sh
 scripts/get-assets.sh
 jobs=$(nproc)
 # ccache shares compiles between the builds here and the plain clone's (same depth, paths
-# made relative to / ).
-export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR=/
+# made relative to / ); the sloppiness lets it cache the tests' precompiled GoogleTest header
+# and the files compiled with it.
+export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR=/ CCACHE_SLOPPINESS=pch_defines,time_macros
 
 echo "== clang-format"
 files=$(git ls-files 'src/*.cpp' 'src/*.h' 'tests/*.cpp' 'tests/*.h' 'microbench/*.cpp' 'microbench/*.h' 'fuzz/*.cpp' 'fuzz/*.h' 2>/dev/null || true)
