@@ -76,18 +76,8 @@ GpuScene shifted_triangles(const std::vector<vec3>& offsets) {
     auto b = static_cast<std::uint32_t>(mesh->positions.size());
     mesh->positions.insert(mesh->positions.end(), {off, off + vec3(0, 1, 0), off + vec3(0, 0, 1)});
     mesh->faces.emplace_back(b, b + 1, b + 2);
-    mesh->face_material.push_back(0);
   }
-  mesh->materials.push_back({});
-  Scene s;
-  s.materials.push_back({});
-  Object o;
-  o.kind = Object::Kind::Mesh;
-  o.mesh = mesh;
-  o.material = 0;
-  s.objects.push_back(o);
-  s.build_world();
-  return build_gpu_scene(s);
+  return build_gpu_scene(test::single_mesh_scene(mesh, "shifted"));
 }
 
 TEST(Bvh, CoincidentCentroidsStillSplit) {

@@ -72,17 +72,7 @@ TEST(Raycast, LoopsCutShortByTheDriverAreReported) {
   auto mesh = std::make_shared<Mesh>();
   mesh->positions = {vec3(0, 0, 0), vec3(1, 0, 0), vec3(0, 1, 0)};
   mesh->faces.assign(70000, glm::uvec3(0, 1, 2));
-  mesh->face_material.assign(70000, 0u);
-  mesh->materials.push_back({});
-  Scene s;
-  s.materials.push_back({});
-  Object o;
-  o.kind = Object::Kind::Mesh;
-  o.mesh = mesh;
-  o.material = 0;
-  s.objects.push_back(o);
-  s.build_world();
-  GpuScene gpu = build_gpu_scene(s);
+  GpuScene gpu = build_gpu_scene(test::single_mesh_scene(mesh, "stack"));
   Accel octree = build_octree(gpu, {16, 12, 0, 0});  // all in the tree, none in the root list
   ASSERT_EQ(octree.stats.max_leaf, 70000u);
   std::vector<gpu::RayQuery> rays(64, gpu::RayQuery{vec3(0.2f, 0.2f, 1.0f), 0.0f, vec3(0, 0, -1), kInf});
