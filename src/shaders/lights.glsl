@@ -55,13 +55,23 @@ float sphere_one_minus_cos(float r, float dist2) {
 #define OT_SOLID_ANGLE_MIN 0.02f
 #define OT_SOLID_ANGLE_MAX 6.2f
 
-// The solid angle of the triangle seen from p, or 0 where it is sampled by area.
-float triangle_sampled_solid_angle(Triangle tri, vec3 p) {
-  vec3 a = normalize(tri.v0 - p);
-  vec3 b = normalize(tri.v0 + tri.e1 - p);
-  vec3 c = normalize(tri.v0 + tri.e2 - p);
-  float omega = spherical_triangle_area(a, b, c);
-  return omega > OT_SOLID_ANGLE_MIN && omega < OT_SOLID_ANGLE_MAX ? omega : 0.0f;
+// A triangle seen from p: the directions to its vertices, and the solid angle it
+// subtends, or 0 where it is sampled by area.
+struct SeenTriangle {
+  vec3 a;
+  vec3 b;
+  vec3 c;
+  float solid_angle;
+};
+
+SeenTriangle triangle_seen_from(Triangle tri, vec3 p) {
+  SeenTriangle st;
+  st.a = normalize(tri.v0 - p);
+  st.b = normalize(tri.v0 + tri.e1 - p);
+  st.c = normalize(tri.v0 + tri.e2 - p);
+  float omega = spherical_triangle_area(st.a, st.b, st.c);
+  st.solid_angle = omega > OT_SOLID_ANGLE_MIN && omega < OT_SOLID_ANGLE_MAX ? omega : 0.0f;
+  return st;
 }
 
 // Barycentrics (of v1, v2) of where the ray from p along w meets the triangle's plane,
@@ -83,18 +93,19 @@ float area_to_solid_angle(float pdf_area, vec3 p, vec3 point, vec3 normal) {
   return cos_l > 0.0f ? pdf_area * dist2 / cos_l : 0.0f;
 }
 
+// A triangle light's density per solid angle at point, without the pick.
+float triangle_density(SeenTriangle st, uint prim, vec3 p, vec3 point, vec3 normal) {
+  return st.solid_angle > 0.0f ? 1.0f / st.solid_angle : area_to_solid_angle(1.0f / prim_area(prim), p, point, normal);
+}
+
 // Density with which sample_light would have produced `point` on prim from p.
 float light_pdf(uint prim, vec3 p, vec3 point, vec3 normal) {
   float pmf = light_pick_pmf(prim);
-  if (!is_triangle(prim)) {
-    Sphere sph = spheres[prim - params.num_triangles];
-    vec3 dc = sph.center - p;
-    float omc = sphere_one_minus_cos(sph.radius, dot(dc, dc));
-    if (omc > 0.0f) return pmf * pdf_uniform_cone(omc);
-  } else {
-    float omega = triangle_sampled_solid_angle(triangle_at(prim), p);
-    if (omega > 0.0f) return pmf / omega;
-  }
+  if (is_triangle(prim)) return pmf * triangle_density(triangle_seen_from(triangle_at(prim), p), prim, p, point, normal);
+  Sphere sph = spheres[prim - params.num_triangles];
+  vec3 dc = sph.center - p;
+  float omc = sphere_one_minus_cos(sph.radius, dot(dc, dc));
+  if (omc > 0.0f) return pmf * pdf_uniform_cone(omc);
   return pmf * area_to_solid_angle(1.0f / prim_area(prim), p, point, normal);
 }
 
@@ -106,18 +117,14 @@ LightSample sample_light(vec3 p, float u_pick, vec2 u) {
   ls.emission = materials[prim_material(prim)].emission;
   if (is_triangle(prim)) {
     Triangle tri = triangle_at(prim);
-    float omega = triangle_sampled_solid_angle(tri, p);
-    vec2 b;
-    if (omega > 0.0f) {
-      vec3 w = sample_spherical_triangle(normalize(tri.v0 - p), normalize(tri.v0 + tri.e1 - p),
-                                         normalize(tri.v0 + tri.e2 - p), omega, u);
-      b = triangle_bary_along(tri, p, w);
-    } else {
-      b = sample_uniform_triangle(u);
-    }
+    SeenTriangle st = triangle_seen_from(tri, p);
+    vec2 b = st.solid_angle > 0.0f
+                 ? triangle_bary_along(tri, p, sample_spherical_triangle(st.a, st.b, st.c, st.solid_angle, u))
+                 : sample_uniform_triangle(u);
     ls.bary = b;
     ls.point = tri.v0 + b.x * tri.e1 + b.y * tri.e2;
     ls.normal = normalize(cross(tri.e1, tri.e2));
+    ls.pdf = light_pick_pmf(prim) * triangle_density(st, prim, p, ls.point, ls.normal);
   } else {
     Sphere sph = spheres[prim - params.num_triangles];
     vec3 dc = sph.center - p;
@@ -140,8 +147,8 @@ LightSample sample_light(vec3 p, float u_pick, vec2 u) {
       ls.point = sph.center + sph.radius * sample_uniform_sphere(u);
     }
     ls.normal = normalize(ls.point - sph.center);
+    ls.pdf = light_pdf(prim, p, ls.point, ls.normal);
   }
   if (dot(ls.normal, p - ls.point) <= 0.0f) ls.emission = vec3(0.0f);  // its back side
-  ls.pdf = light_pdf(prim, p, ls.point, ls.normal);
   return ls;
 }
