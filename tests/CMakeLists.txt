@@ -105,6 +105,10 @@ if(NOT OCTRACE_SANITIZE)
                                        /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py)
   set_tests_properties(deploy.recipes PROPERTIES LABELS cpu)
   add_test(NAME fidelity.metric COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fidelity_metric_test.py)
+  # docs/bench/adaptive_bound.py: the most any adaptive sampler could save on a scene.
+  add_test(NAME bench.adaptive_bound COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}
+                                             /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_bound_test.py)
+  set_tests_properties(bench.adaptive_bound PROPERTIES LABELS cpu)
 
   # get-assets.sh's web path against a local HTTP server.
   add_test(NAME assets.web_path COMMAND ${CMAKE_COMMAND} -E env ROOT=${PROJECT_SOURCE_DIR}
