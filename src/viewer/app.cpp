@@ -157,6 +157,7 @@ void ViewerApp::frame(double dt) {
   PanelActions actions;
   if (panel_) actions = draw_panel(wanted_, scene_, panel_info(), lights_, emissive_once_);
   ImGui::Render();
+  for (const std::string& e : actions.edits) log("panel: " + e);
   if (actions.reset_view) reset_view();
   if (actions.screenshot) screenshot_requested_ = true;
   if (full_width_ > 0 && full_height_ > 0) {

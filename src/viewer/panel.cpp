@@ -34,6 +34,16 @@ bool drag3(const char* label, vec3& v, float speed, float min = -FLT_MAX, float 
   return ImGui::DragFloat3(label, &v.x, speed, min, max, "%.3f");
 }
 
+// Once an edit of the item just drawn is finished (a drag released, a typed value entered),
+// the line saying what it is now, for the verbose log.
+template <class... Args>
+void log_edit(PanelActions& actions, fmt::format_string<Args...> format, Args&&... args) {
+  if (ImGui::IsItemDeactivatedAfterEdit()) actions.edits.push_back(fmt::format(format, std::forward<Args>(args)...));
+}
+
+std::string list(const vec3& v) { return fmt::format("[{:.4g}, {:.4g}, {:.4g}]", v.x, v.y, v.z); }
+std::string list(const vec4& v) { return fmt::format("[{:.4g}, {:.4g}, {:.4g}, {:.4g}]", v.x, v.y, v.z, v.w); }
+
 void stats_section(const PanelInfo& info, const ViewState& w) {
   const float progress = w.target_spp > 0 ? std::min(1.0f, static_cast<float>(info.samples) / w.target_spp) : 1.0f;
   const std::string spp = fmt::format("{} / {} spp{}", info.samples, w.target_spp, info.converged ? ", done" : "");
@@ -129,17 +139,24 @@ void lights_section(ViewState& w, const Scene& scene, const PanelInfo& info, con
 
 // A PBR material's factors (its textures are the file's); albedo, emission and ior follow
 // them for what reads only those (light power, the albedo AOV).
-void pbr_editor(Material& m) {
+void pbr_editor(Material& m, PanelActions& actions) {
   PbrDesc& d = m.pbr;
   const ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
+  const std::string& name = m.name;
   ImGui::ColorEdit4("base colour", &d.base_color.x, ImGuiColorEditFlags_Float);
-  ImGui::SliderFloat("metallic", &d.metallic, 0.0f, 1.0f, "%.3f", clamp);
-  ImGui::SliderFloat("roughness", &d.roughness, 0.0f, 1.0f, "%.3f", clamp);
-  ImGui::SliderFloat("ior", &d.ior, 1.0f, 3.0f, "%.3f", clamp);
-  ImGui::SliderFloat("transmission", &d.transmission, 0.0f, 1.0f, "%.3f", clamp);
-  ImGui::SliderFloat("clearcoat", &d.clearcoat, 0.0f, 1.0f, "%.3f", clamp);
-  ImGui::SliderFloat("clearcoat roughness", &d.clearcoat_roughness, 0.0f, 1.0f, "%.3f", clamp);
+  log_edit(actions, "material \"{}\": base colour {}", name, list(d.base_color));
+  const auto factor = [&](const char* label, float& v, float min, float max) {
+    ImGui::SliderFloat(label, &v, min, max, "%.3f", clamp);
+    log_edit(actions, "material \"{}\": {} {:.4g}", name, label, v);
+  };
+  factor("metallic", d.metallic, 0.0f, 1.0f);
+  factor("roughness", d.roughness, 0.0f, 1.0f);
+  factor("ior", d.ior, 1.0f, 3.0f);
+  factor("transmission", d.transmission, 0.0f, 1.0f);
+  factor("clearcoat", d.clearcoat, 0.0f, 1.0f);
+  factor("clearcoat roughness", d.clearcoat_roughness, 0.0f, 1.0f);
   drag3("emission", d.emission, 0.05f, 0.0f, 1e6f);
+  log_edit(actions, "material \"{}\": emission {}", name, list(d.emission));
   int textures = 0;
   for (const TextureSlot* t : d.slots()) textures += t->present() ? 1 : 0;
   text("{} texture(s); the factors above multiply them", textures);
@@ -149,21 +166,25 @@ void pbr_editor(Material& m) {
 }
 
 // The environment light's intensity and rotation, and the thin lens.
-void environment_and_lens_section(ViewState& w, const Scene& scene) {
+void environment_and_lens_section(ViewState& w, const Scene& scene, PanelActions& actions) {
   const ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
   if (scene.environment.map) {
     ImGui::SliderFloat("environment", &w.env_intensity, 0.0f, 100.0f, "%.3f", clamp | ImGuiSliderFlags_Logarithmic);
+    log_edit(actions, "environment intensity {:.4g}", w.env_intensity);
     ImGui::SliderFloat("rotation", &w.env_rotate_deg, -180.0f, 180.0f, "%.1f deg", clamp);
+    log_edit(actions, "environment rotation {:.4g} deg", w.env_rotate_deg);
   } else {
     ImGui::TextUnformatted("no environment map (the scene file's \"environment\")");
   }
   ImGui::DragFloat("aperture radius", &w.camera.aperture_radius, 0.001f, 0.0f, 1e6f, "%.4f", clamp);
+  log_edit(actions, "aperture radius {:.4g}", w.camera.aperture_radius);
   float focus = w.camera.focus();
   if (ImGui::DragFloat("focus distance", &focus, 0.01f, 1e-4f, 1e9f, "%.4g", clamp)) w.camera.focus_distance = focus;
+  log_edit(actions, "focus distance {:.4g}", w.camera.focus());
   ImGui::TextUnformatted("F: focus on what is under the cursor");
 }
 
-void materials_section(ViewState& w) {
+void materials_section(ViewState& w, PanelActions& actions) {
   const bool scroll = w.materials.size() > 6;
   const ImGuiTreeNodeFlags open = w.materials.size() <= 4 ? ImGuiTreeNodeFlags_DefaultOpen : 0;
   if (scroll) ImGui::BeginChild("materials", ImVec2(0.0f, 320.0f), true);
@@ -173,16 +194,20 @@ void materials_section(ViewState& w) {
     if (ImGui::TreeNodeEx("material", open, "%s", m.name.c_str())) {
       int type = static_cast<int>(m.type);
       if (ImGui::Combo("type", &type, kMaterialTypeNames.names.data(), 4)) m.type = static_cast<MaterialType>(type);
+      log_edit(actions, "material \"{}\": type {}", m.name, kMaterialTypeNames.names[type]);
       if (m.type == MaterialType::Pbr) {
-        pbr_editor(m);
+        pbr_editor(m, actions);
         ImGui::TreePop();
         ImGui::PopID();
         continue;
       }
       ImGui::ColorEdit3("albedo", &m.albedo.x, ImGuiColorEditFlags_Float);
+      log_edit(actions, "material \"{}\": albedo {}", m.name, list(m.albedo));
       drag3("emission", m.emission, 0.05f, 0.0f, 1e6f);
+      log_edit(actions, "material \"{}\": emission {}", m.name, list(m.emission));
       ImGui::BeginDisabled(m.type != MaterialType::Glass);
       ImGui::SliderFloat("ior", &m.ior, 1.0f, 3.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+      log_edit(actions, "material \"{}\": ior {:.4g}", m.name, m.ior);
       ImGui::EndDisabled();
       ImGui::TreePop();
     }
@@ -230,6 +255,7 @@ void controls_section() {
       "right drag     look; with WASD/QE fly (Shift: faster)\n"
       "click          select an object\n"
       "drag selected  move it (Shift: rotate, Ctrl: scale)\n"
+      "Ctrl+click     type a slider's or drag's value\n"
       "Home / V       reset the view\n"
       "R              reset samples\n"
       "F              focus the lens on what is under the cursor\n"
@@ -255,8 +281,8 @@ PanelActions draw_panel(ViewState& w, const Scene& scene, const PanelInfo& info,
   if (ImGui::CollapsingHeader("Render", ImGuiTreeNodeFlags_DefaultOpen)) render_section(w, actions);
   if (ImGui::CollapsingHeader("Selection", ImGuiTreeNodeFlags_DefaultOpen)) selection_section(w, scene, info);
   if (ImGui::CollapsingHeader("Lights")) lights_section(w, scene, info, lights, emissive_once);
-  if (ImGui::CollapsingHeader("Materials")) materials_section(w);
-  if (ImGui::CollapsingHeader("Environment and lens")) environment_and_lens_section(w, scene);
+  if (ImGui::CollapsingHeader("Materials")) materials_section(w, actions);
+  if (ImGui::CollapsingHeader("Environment and lens")) environment_and_lens_section(w, scene, actions);
   if (ImGui::CollapsingHeader("Accelerators")) {
     actions.accel_stats_open = true;
     accel_section(info, w);

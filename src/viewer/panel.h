@@ -37,7 +37,8 @@ struct PanelActions {
   bool reset_view = false;
   bool reset_accumulation = false;
   bool screenshot = false;
-  bool accel_stats_open = false;  // the statistics section is open (build what is missing)
+  bool accel_stats_open = false;   // the statistics section is open (build what is missing)
+  std::vector<std::string> edits;  // finished edits of materials, the environment and the lens, for the log
 };
 
 // `lights[i]`: whether object i is listed as a light; `emissive_once[m]`: whether material
