@@ -159,6 +159,10 @@ if(OCTRACE_BUILD_VIEWER)
                COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace>
                        ${XVFB_RUN} -a -s "-screen 0 1024x768x24" bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_e2e_test.sh)
       set_tests_properties(viewer.end_to_end PROPERTIES LABELS gpu TIMEOUT 300)
+      add_test(NAME viewer.panel
+               COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace>
+                       ${XVFB_RUN} -a -s "-screen 0 1024x768x24" bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_panel_test.sh)
+      set_tests_properties(viewer.panel PROPERTIES LABELS gpu TIMEOUT 300)
     else()
       message(WARNING "xvfb-run, xdotool or imagemagick missing (scripts/install-deps.sh): viewer end-to-end test disabled")
     endif()

@@ -16,6 +16,8 @@ cleanup() {
 }
 trap cleanup EXIT
 . "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/viewer_lib.sh"
+NAME="viewer end-to-end"
 cd "$T" || exit 1
 
 # 640 x 400 window, fov 40: the sphere (radius 0.8 at the origin, camera at z = 5) covers
@@ -46,11 +48,6 @@ expect_error "unknown tone mapping" "unknown tone mapping" "$O" view scene.json 
 expect_error "tiny window" "--width" "$O" view scene.json --width 3
 expect_error "exposure not a number" "--exposure: must be a finite number" "$O" view scene.json --exposure nan
 
-# Mean colour of a region, "R G B" in 0..255: rgb FILE X Y W H
-rgb() {
-  convert "$1" -crop "${4}x${5}+${2}+${3}" +repage -scale 1x1\! \
-    -format "%[fx:round(255*r)] %[fx:round(255*g)] %[fx:round(255*b)]" info:
-}
 # Whether a region is red (red well above green and blue): is_red FILE X Y W H
 is_red() { rgb "$@" | awk '{ exit !($1 > $2 + 40 && $1 > $3 + 40) }'; }
 # Whether a region is grey and lit (channels within 12, brighter than 40).
@@ -60,33 +57,8 @@ outline_pixels() {
   convert "$1" -fuzz 6% -fill white -opaque "rgb(255,140,26)" -fill black +opaque white \
     -format "%[fx:round(mean*w*h)]" info:
 }
-# wait_log PATTERN [COUNT] [SECONDS]: until PATTERN is in the log COUNT times.
-wait_log() {
-  local pattern=$1 count=${2:-1} limit=${3:-90} i
-  for ((i = 0; i < limit * 10; ++i)); do
-    [ "$(grep -c -- "$pattern" log.txt)" -ge "$count" ] && return 0
-    kill -0 "$pid" 2> /dev/null || { fail "the viewer exited while waiting for '$pattern'"; return 1; }
-    sleep 0.1
-  done
-  fail "timed out waiting for '$pattern' ($count) in: $(cat log.txt)"
-  return 1
-}
-finish() {
-  echo "--- viewer log"; cat log.txt; echo "--- stderr"; cat err.txt
-  [ $failures -eq 0 ] && { echo "viewer end-to-end: all checks passed"; exit 0; }
-  echo "viewer end-to-end: $failures failures"
-  exit 1
-}
-
-"$O" view scene.json --verbose > log.txt 2> err.txt &
-pid=$!
-wait_log "^view: ready: 640 x 400" || finish
-wid=""
-for ((i = 0; i < 100 && ${#wid} == 0; ++i)); do
-  wid=$(xdotool search --name "octrace view: scene.json" 2> /dev/null | head -1)
-  [ -n "$wid" ] || sleep 0.1
-done
-[ -n "$wid" ] || { fail "no window titled 'octrace view: scene.json'"; finish; }
+start_viewer scene.json
+grep -q "^view: ready: 640 x 400" log.txt || fail "not ready at 640 x 400: $(head -1 log.txt)"
 
 # F1 hides the panel; the converged image shows the red sphere in the middle, grey about it.
 xdotool key --window "$wid" F1
@@ -173,17 +145,7 @@ awk -v z="$fz" 'BEGIN { exit !(z > 4.4 && z < 4.8) }' || fail "focus on the sphe
 # R resets the samples; Esc quits with status 0.
 xdotool key --window "$wid" r
 wait_log "^view: samples reset" || finish
-xdotool key --window "$wid" Escape
-for ((i = 0; i < 100; ++i)); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
-if kill -0 "$pid" 2> /dev/null; then
-  fail "Esc did not quit"
-else
-  wait "$pid"
-  rc=$?
-  pid=""
-  [ $rc -eq 0 ] || fail "the viewer exited with $rc"
-fi
-grep -q "^view: quit after" log.txt || fail "no quit line"
+quit_viewer
 # Input is never blocked behind long tracing (the issue asks for ~100 ms on llvmpipe;
 # the bound allows for a machine shared with other work).
 longest=$(sed -n 's/.*longest tracing block \([0-9]*\) ms.*/\1/p' log.txt)
