@@ -51,6 +51,8 @@ JSON
 BG="20 20 60 60" MID="230 190 20 20" LEFT="180 190 15 20" RIGHT="285 190 15 20" EDGE="126 185 50 30"
 # srgb V: 0..255 of the display's sRGB encoding of linear V.
 srgb() { awk -v v="$1" 'BEGIN { printf "%d", 255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * v ^ (1 / 2.4) - 0.055) + 0.5 }'; }
+# about C V: an awk condition, channel C (r, g or b) within 4 of V.
+about() { echo "$1 >= $2 - 4 && $1 <= $2 + 4"; }
 # check FILE "X Y W H" CONDITION WHAT: CONDITION (awk, on r g b) holds for the region's mean.
 check() {
   local c
@@ -107,12 +109,21 @@ panel_fields() {
     BEGIN { start = -1 }'
 }
 away() { xdotool mousemove --window "$wid" 477 397; }  # off the panel: no hover highlight
-# layout: the panel as it is now, in panel.png and its rows in rows.txt.
+# layout: the panel as it is now, in panel.png and its rows in rows.txt (the same in two
+# captures a moment apart: a frame drawn since the last click).
 layout() {
+  local i
   away
-  sleep 0.3
-  import -window "$wid" panel.png
-  panel_rows panel.png > rows.txt
+  : > rows.txt
+  for ((i = 0; i < 20; ++i)); do
+    sleep 0.2
+    import -window "$wid" panel.png
+    panel_rows panel.png > rows-now.txt
+    cmp -s rows.txt rows-now.txt && [ -s rows.txt ] && return 0
+    mv rows-now.txt rows.txt
+  done
+  fail "the panel's layout does not settle: $(tr '\n' ' ' < rows.txt)"
+  finish
 }
 # header N: y is the Nth collapsing header's middle: 1 Render, 2 Selection, 3 Lights,
 # 4 Materials, 5 Environment and lens, 6 Accelerators, 7 Controls.
@@ -132,17 +143,18 @@ toggle() {
   sleep 0.3
 }
 # enter X Y VALUE LOGGED: Ctrl+click at (X, Y), type VALUE and Enter; the log says LOGGED.
-# ImGui sees a key only while it is down at a frame: Ctrl and Enter are held a while.
+# ImGui sees a key only while it is down at a frame: Ctrl and Enter are held a while
+# (longer than a frame takes on a busy machine).
 enter() {
   xdotool mousemove --window "$wid" "$1" "$2"
   xdotool keydown --window "$wid" Control_L
   sleep 0.05
   xdotool click 1
-  sleep 0.3
+  sleep 0.5
   xdotool keyup --window "$wid" Control_L
   xdotool type --window "$wid" "$3"
   xdotool keydown --window "$wid" Return
-  sleep 0.3
+  sleep 0.5
   xdotool keyup --window "$wid" Return
   away
   local i
@@ -176,7 +188,7 @@ capture() {
 start_viewer scene.json
 capture base.png
 bg=$(srgb 0.25)
-check base.png "$BG" "r >= $bg - 4 && r <= $bg + 4 && g >= $bg - 4 && b <= $bg + 4" "the background is not the grey stripe"
+check base.png "$BG" "$(about r "$bg") && $(about g "$bg") && $(about b "$bg")" "the background is not the grey stripe"
 check base.png "$MID" "g > r + 60 && g > b + 60" "the white sphere is not lit green from behind the camera"
 [ "$(edge_width base.png "$EDGE")" -le 2 ] || fail "the pinhole's edge is blurred: $(edge_width base.png "$EDGE") columns"
 
@@ -240,14 +252,14 @@ item 5 1
 enter 100 "$y" 2 "environment intensity 2"
 capture bright.png
 bg=$(srgb 0.5)
-check bright.png "$BG" "r >= $bg - 4 && r <= $bg + 4 && g >= $bg - 4 && b <= $bg + 4" "intensity 2 does not double the grey background"
+check bright.png "$BG" "$(about r "$bg") && $(about g "$bg") && $(about b "$bg")" "intensity 2 does not double the grey background"
 r1=$(channel mirror.png "$RIGHT" 1)
 check bright.png "$RIGHT" "r > $r1 + 30" "intensity 2 does not brighten the sphere's red reflection (was $(rgb mirror.png $RIGHT))"
 item 5 2
 enter 100 "$y" 90 "environment rotation 90 deg"
 capture rotated.png
-bg=$(srgb 0.6)
-check rotated.png "$BG" "r >= $bg - 4 && r <= $bg + 4 && g < 70 && b < 70" "rotated 90 degrees, the background is not the red stripe"
+r2=$(srgb 0.6) gb2=$(srgb 0.04)
+check rotated.png "$BG" "$(about r "$r2") && $(about g "$gb2") && $(about b "$gb2")" "rotated 90 degrees, the background is not the red stripe (doubled)"
 
 quit_viewer
 [ -s err.txt ] && fail "stderr is not empty"
