@@ -118,6 +118,8 @@ const std::map<std::string, Member> kCpp = {
     OT_MEMBER(PbrMaterial, normal_scale),
     OT_MEMBER(PbrMaterial, alpha_cutoff),
     OT_MEMBER(PbrMaterial, flags),
+    OT_MEMBER(PbrMaterial, clearcoat_texture.texture),
+    OT_MEMBER(PbrMaterial, clearcoat_roughness_texture.texture),
     OT_MEMBER(PbrMaterial, base_color_texture.texture),
     OT_MEMBER(PbrMaterial, base_color_texture.rotation),
     OT_MEMBER(PbrMaterial, base_color_texture.uv_offset),

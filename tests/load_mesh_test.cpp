@@ -325,6 +325,8 @@ TEST(LoadMesh, ClearCoatAsInTheJson) {
       EXPECT_NEAR(mm.desc.clearcoat_roughness, cc.value("clearcoatRoughnessFactor", 0.0f), 1e-6f) << mm.name;
     }
     EXPECT_EQ(mm.desc.clearcoat_normal_texture.present(), cc.contains("clearcoatNormalTexture")) << mm.name;
+    EXPECT_EQ(mm.desc.clearcoat_texture.present(), cc.contains("clearcoatTexture")) << mm.name;
+    EXPECT_EQ(mm.desc.clearcoat_roughness_texture.present(), cc.contains("clearcoatRoughnessTexture")) << mm.name;
     const auto& pbr = material["pbrMetallicRoughness"];
     EXPECT_NEAR(mm.desc.roughness, pbr.value("roughnessFactor", 1.0f), 1e-6f) << mm.name;
     EXPECT_EQ(mm.desc.alpha_mode, material.value("alphaMode", "OPAQUE") == "BLEND" ? OT_ALPHA_BLEND : OT_ALPHA_OPAQUE);
@@ -335,6 +337,8 @@ TEST(LoadMesh, ClearCoatAsInTheJson) {
   const MeshMaterial& coat_normal = material_named(m, "CoatNorm_Coated");
   ASSERT_TRUE(coat_normal.desc.clearcoat_normal_texture.present());
   EXPECT_FALSE(image_of(m, coat_normal.desc.clearcoat_normal_texture).srgb);
+  EXPECT_FALSE(image_of(m, material_named(m, "Partial_Coated").desc.clearcoat_texture).srgb);
+  EXPECT_FALSE(image_of(m, material_named(m, "RoughVariations_Coated").desc.clearcoat_roughness_texture).srgb);
   ASSERT_EQ(m.tangents.size(), m.positions.size());  // normal maps, no TANGENT in the file
 }
 

@@ -30,7 +30,7 @@ gpu::PbrMaterial factors() {
   m.normal_scale = 1.0f;
   m.alpha_cutoff = 0.5f;
   m.base_color_texture = m.metallic_roughness_texture = m.normal_texture = m.emission_texture =
-      m.clearcoat_normal_texture = kNone;
+      m.clearcoat_normal_texture = m.clearcoat_texture = m.clearcoat_roughness_texture = kNone;
   return m;
 }
 
@@ -137,6 +137,23 @@ TEST(PbrMaterial, NormalMapsFollowTheTangentFrame) {
   EXPECT_EQ(s.at(m).params.clearcoat_normal, vec3(0, 0, 1));
   m.clearcoat_normal_texture = ref(2);
   EXPECT_GT(s.at(m).params.clearcoat_normal.y, 0.99f);
+}
+
+// KHR_materials_clearcoat: clearcoatTexture's R scales clearcoatFactor, and
+// clearcoatRoughnessTexture's G scales clearcoatRoughnessFactor (linear values).
+TEST(PbrMaterial, ClearcoatTexturesScaleTheirFactors) {
+  Surfaces s({texel(51, 204, 0, 255, false), texel(204, 102, 0, 255, false)});
+  gpu::PbrMaterial m = factors();
+  m.clearcoat = 0.8f;
+  m.clearcoat_roughness = 0.5f;
+  EXPECT_FLOAT_EQ(s.at(m).params.clearcoat, 0.8f);
+  EXPECT_FLOAT_EQ(s.at(m).params.clearcoat_roughness, 0.5f);
+  m.clearcoat_texture = ref(0);  // R 0.2: the coat's factor, G ignored
+  EXPECT_NEAR(s.at(m).params.clearcoat, 0.8f * 0.2f, 1e-5f);
+  EXPECT_FLOAT_EQ(s.at(m).params.clearcoat_roughness, 0.5f);
+  m.clearcoat_roughness_texture = ref(1);  // G 0.4: the coat's roughness, R ignored
+  EXPECT_NEAR(s.at(m).params.clearcoat, 0.8f * 0.2f, 1e-5f);
+  EXPECT_NEAR(s.at(m).params.clearcoat_roughness, 0.5f * 0.4f, 1e-5f);
 }
 
 }  // namespace

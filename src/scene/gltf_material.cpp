@@ -1,9 +1,9 @@
 // glTF materials from assimp 5.2's keys (material.h, GltfMaterial.h): the metallic-roughness
 // factors, KHR_materials_ior / transmission / clearcoat, alpha mode and cutoff, double
 // sidedness, and the textures: base colour (sRGB), metallic-roughness (linear, stored by
-// the importer as aiTextureType_UNKNOWN 0), normal (linear), emission (sRGB) and clear-coat
-// normal (linear, aiTextureType_CLEARCOAT 2). The importer stores KHR_texture_transform in
-// its own convention, undone here (see gltf_transform).
+// the importer as aiTextureType_UNKNOWN 0), normal (linear), emission (sRGB), and the clear
+// coat's (linear, aiTextureType_CLEARCOAT 0 its factor in R, 1 its roughness in G, 2 its normal). The importer stores
+// KHR_texture_transform in its own convention, undone here (see gltf_transform).
 #include "scene/gltf_material.h"
 
 #include <assimp/GltfMaterial.h>
@@ -268,13 +268,6 @@ void read_factors(const aiMaterial& m, PbrDesc& d) {
 // a path tracer has no use for).
 void warn_unused_textures(const aiMaterial& m, const std::string& material, std::vector<std::string>& warnings) {
   std::vector<std::string> unused;
-  if (m.GetTextureCount(aiTextureType_CLEARCOAT) > 0) {
-    aiString path;
-    for (unsigned i : {0u, 1u}) {
-      if (m.Get(AI_MATKEY_TEXTURE(aiTextureType_CLEARCOAT, i), path) == AI_SUCCESS)
-        unused.push_back(i == 0 ? "clearcoat" : "clearcoat roughness");
-    }
-  }
   if (m.GetTextureCount(aiTextureType_TRANSMISSION) > 0) unused.push_back("transmission");
   if (m.GetTextureCount(aiTextureType_SHEEN) > 0) unused.push_back("sheen");
   if (unused.empty()) return;
@@ -302,6 +295,9 @@ MeshMaterial convert_gltf_material(const aiMaterial& m, unsigned index, GltfImag
   d.emission_texture = read_slot(m, {aiTextureType_EMISSIVE, 0, true, "emissive"}, images, out.name, warnings);
   d.clearcoat_normal_texture =
       read_slot(m, {AI_MATKEY_CLEARCOAT_NORMAL_TEXTURE, false, "clearcoat normal"}, images, out.name, warnings);
+  d.clearcoat_texture = read_slot(m, {AI_MATKEY_CLEARCOAT_TEXTURE, false, "clearcoat"}, images, out.name, warnings);
+  d.clearcoat_roughness_texture =
+      read_slot(m, {AI_MATKEY_CLEARCOAT_ROUGHNESS_TEXTURE, false, "clearcoat roughness"}, images, out.name, warnings);
   warn_unused_textures(m, out.name, warnings);
   out.diffuse = vec3(d.base_color);
   out.emission = d.emission;

@@ -35,6 +35,8 @@ gpu::PbrMaterial convert_pbr(const PbrDesc& d, std::size_t images) {
   m.flags = (d.alpha_mode & OT_PBR_ALPHA_MODE_MASK) | (d.double_sided ? OT_PBR_DOUBLE_SIDED : 0u);
   m.normal_texture = texture_ref(d.normal_texture, images);
   m.clearcoat_normal_texture = texture_ref(d.clearcoat_normal_texture, images);
+  m.clearcoat_texture = texture_ref(d.clearcoat_texture, images);
+  m.clearcoat_roughness_texture = texture_ref(d.clearcoat_roughness_texture, images);
   return m;
 }
 

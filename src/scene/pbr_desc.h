@@ -35,20 +35,24 @@ struct PbrDesc {
   std::uint32_t alpha_mode = OT_ALPHA_OPAQUE;  // OT_ALPHA_*
   float alpha_cutoff = 0.5f;
   bool double_sided = false;
-  TextureSlot base_color_texture;          // sRGB
-  TextureSlot metallic_roughness_texture;  // linear: G roughness, B metallic
-  TextureSlot normal_texture;              // linear, tangent space
-  TextureSlot emission_texture;            // sRGB
-  TextureSlot clearcoat_normal_texture;    // linear, tangent space
+  TextureSlot base_color_texture;           // sRGB
+  TextureSlot metallic_roughness_texture;   // linear: G roughness, B metallic
+  TextureSlot normal_texture;               // linear, tangent space
+  TextureSlot emission_texture;             // sRGB
+  TextureSlot clearcoat_normal_texture;     // linear, tangent space
+  TextureSlot clearcoat_texture;            // linear: R scales clearcoat
+  TextureSlot clearcoat_roughness_texture;  // linear: G scales clearcoat_roughness
 
   // Every slot, in the order above.
-  std::array<TextureSlot*, 5> slots() {
-    return {&base_color_texture, &metallic_roughness_texture, &normal_texture, &emission_texture,
-            &clearcoat_normal_texture};
+  std::array<TextureSlot*, 7> slots() {
+    return {&base_color_texture,         &metallic_roughness_texture, &normal_texture,
+            &emission_texture,           &clearcoat_normal_texture,   &clearcoat_texture,
+            &clearcoat_roughness_texture};
   }
-  std::array<const TextureSlot*, 5> slots() const {
-    return {&base_color_texture, &metallic_roughness_texture, &normal_texture, &emission_texture,
-            &clearcoat_normal_texture};
+  std::array<const TextureSlot*, 7> slots() const {
+    return {&base_color_texture,         &metallic_roughness_texture, &normal_texture,
+            &emission_texture,           &clearcoat_normal_texture,   &clearcoat_texture,
+            &clearcoat_roughness_texture};
   }
 };
 

@@ -211,8 +211,10 @@ struct HitRecord {
 // The GGX energy table for multiple-scattering compensation: the directional albedo
 // E(mu, alpha) of a white single-scattering GGX surface on an OT_GGX_ENERGY_N^2 grid,
 // mu = cos(theta_o) and alpha from 0 to 1 in equal steps, at [a * N + m], then the
-// cosine-weighted average E_avg(alpha) at [N * N + a].
+// cosine-weighted average E_avg(alpha) at [N * N + a]; from OT_GGX_ENERGY_E5 on, the same
+// two for the weight (1 - wo.h)^5 in place of 1 (E5, E5_avg).
 #define OT_GGX_ENERGY_N 32
+#define OT_GGX_ENERGY_E5 (OT_GGX_ENERGY_N * OT_GGX_ENERGY_N + OT_GGX_ENERGY_N)
 
 // The environment map's header; env_data[] follows it in the same buffer: radiance as r, g,
 // b floats per texel (row-major, top row first), then the marginal CDF over rows (height + 1
@@ -283,8 +285,10 @@ struct PbrMaterial {
   float normal_scale;
   float alpha_cutoff;  // OT_ALPHA_MASK
   uint flags;
-  TextureRef normal_texture;            // tangent space, linear
-  TextureRef clearcoat_normal_texture;  // tangent space, linear
+  TextureRef normal_texture;               // tangent space, linear
+  TextureRef clearcoat_normal_texture;     // tangent space, linear
+  TextureRef clearcoat_texture;            // linear: R scales clearcoat
+  TextureRef clearcoat_roughness_texture;  // linear: G scales clearcoat_roughness
 };
 
 // A triangle's vertex attributes for textured materials, per vertex k: TEXCOORD_0 in

@@ -8,13 +8,18 @@
 //   metal      = F(base_color, wo.h) specular
 //   dielectric = F_d(wo.h) specular + (1 - transmission) w_d base_color / pi
 //                + transmission base_color btdf,      F_d from f0 = ((ior-1)/(ior+1))^2
-//   w_d        = (1 - F_d(cos_o)) (1 - F_d(cos_i)) / (1 - F_avg) (pbr_diffuse_weight), in
-//                place of Appendix B's 1 - F_d(wo.h), which creates energy at grazing angles
+//   w_d        = (1 - E_s(cos_o)) (1 - E_s(cos_i)) / (1 - E_s_avg) (pbr_diffuse_weight), in
+//                place of Appendix B's 1 - F_d(wo.h), which creates energy at grazing angles;
+//                E_s is the directional albedo of the specular lobe F_d specular (Schlick's
+//                F on the half vector: f0 E + (1 - f0) E5 from the energy table; F_d(cos)
+//                itself for a delta lobe), so the base gets exactly the light that the
+//                specular lobe does not reflect, at every roughness
 //   btdf       = Walter et al. 2007 rough dielectric transmission (GGX, the same alpha) with
 //                1 - F_d on the microfacet, divided by eta^2 (radiance)
 //   material   = mix(dielectric, metal, metallic)
 //   coated     = (1 - clearcoat F_c) material + clearcoat F_c specular_c,  F_c = Schlick(0.04)
-//                on the half vector (reflection) or on the coat normal (transmission);
+//                on the half vector (reflection) or on the coat normal (transmission): reciprocal,
+//                where KHR_materials_clearcoat's fresnel_coat (F_c of clearcoat_normal.wo) is not;
 //                specular_c with alpha_c = clearcoat_roughness^2 about clearcoat_normal, its
 //                cosine taken about that normal.
 //   metal     += Kulla and Conty's multiple-scattering term (ggx_multiple_scattering),
@@ -68,22 +73,39 @@ PbrFrame pbr_frame(PbrParams m, vec3 n_out, vec3 wo) {
 float pbr_alpha(float roughness) { return clamp(roughness, 0.0f, 1.0f) * clamp(roughness, 0.0f, 1.0f); }
 
 // The energy table (ggx_energy_at(), layout.h): E(mu, alpha) bilinear, E_avg(alpha) linear.
-float ggx_energy_albedo(float mu, float alpha) {
+// base 0 reads E and E_avg, base OT_GGX_ENERGY_E5 reads E5 and E5_avg.
+float ggx_table_albedo(uint base, float mu, float alpha) {
   float n1 = float(OT_GGX_ENERGY_N - 1);
   vec2 x = clamp(vec2(mu, alpha), 0.0f, 1.0f) * n1;
   uvec2 i = min(uvec2(x), uvec2(OT_GGX_ENERGY_N - 2));
   vec2 f = x - vec2(i);
-  uint row = i.y * uint(OT_GGX_ENERGY_N) + i.x;
+  uint row = base + i.y * uint(OT_GGX_ENERGY_N) + i.x;
   float a = mix(ggx_energy_at(row), ggx_energy_at(row + 1u), f.x);
   float b = mix(ggx_energy_at(row + uint(OT_GGX_ENERGY_N)), ggx_energy_at(row + uint(OT_GGX_ENERGY_N) + 1u), f.x);
   return mix(a, b, f.y);
 }
 
-float ggx_energy_average(float alpha) {
+float ggx_table_average(uint base, float alpha) {
   float x = clamp(alpha, 0.0f, 1.0f) * float(OT_GGX_ENERGY_N - 1);
   uint i = min(uint(x), uint(OT_GGX_ENERGY_N - 2));
-  uint base = uint(OT_GGX_ENERGY_N * OT_GGX_ENERGY_N);
-  return mix(ggx_energy_at(base + i), ggx_energy_at(base + i + 1u), x - float(i));
+  uint at = base + uint(OT_GGX_ENERGY_N * OT_GGX_ENERGY_N);
+  return mix(ggx_energy_at(at + i), ggx_energy_at(at + i + 1u), x - float(i));
+}
+
+float ggx_energy_albedo(float mu, float alpha) { return ggx_table_albedo(0u, mu, alpha); }
+float ggx_energy_average(float alpha) { return ggx_table_average(0u, alpha); }
+
+// The directional albedo of a GGX lobe with Schlick's F of f0 on the half vector, seen at
+// cos mu: f0 E + (1 - f0) E5; a delta lobe (alpha below OT_GGX_DELTA_ALPHA) reflects F(mu).
+float ggx_schlick_albedo(float f0, float mu, float alpha) {
+  if (alpha < OT_GGX_DELTA_ALPHA) return fresnel_schlick(f0, mu);
+  return f0 * ggx_energy_albedo(mu, alpha) + (1.0f - f0) * ggx_table_albedo(uint(OT_GGX_ENERGY_E5), mu, alpha);
+}
+
+// Its cosine-weighted average over directions (Schlick's own average f0 + (1 - f0) / 21 for a delta).
+float ggx_schlick_average(float f0, float alpha) {
+  if (alpha < OT_GGX_DELTA_ALPHA) return f0 + (1.0f - f0) / 21.0f;
+  return f0 * ggx_energy_average(alpha) + (1.0f - f0) * ggx_table_average(uint(OT_GGX_ENERGY_E5), alpha);
 }
 
 // Kulla and Conty 2017: f cos_i of the energy single scattering loses on a GGX metal of
@@ -106,8 +128,9 @@ vec4 pbr_lobe_probabilities(PbrParams m, PbrFrame fr, vec3 wo) {
   float fm = max(luminance(fresnel_schlick_rgb(m.base_color, fr.cos_o)), 0.05f);
   float coat = fr.coat ? m.clearcoat * fresnel_schlick(0.04f, dot(fr.nc, wo)) : 0.0f;
   float rest = 1.0f - coat;
-  float body = (1.0f - m.metallic) * max(1.0f - fd, 0.05f) * luminance(m.base_color);
   float alpha = pbr_alpha(m.roughness);
+  float es = fr.eta < 1.0f ? fd : ggx_schlick_albedo(f0_from_ior(fr.eta), fr.cos_o, alpha);
+  float body = (1.0f - m.metallic) * max(1.0f - es, 0.05f) * luminance(m.base_color);
   float ms = alpha >= OT_GGX_DELTA_ALPHA ? m.metallic * (1.0f - ggx_energy_albedo(fr.cos_o, alpha)) : 0.0f;
   vec4 w = vec4(rest * (m.metallic * fm + (1.0f - m.metallic) * fd),
                 rest * (body * (1.0f - m.transmission) + ms * luminance(m.base_color)), rest * body * m.transmission,
@@ -175,16 +198,24 @@ float pbr_coat_attenuation(PbrParams m, PbrFrame fr, float cos_oh) {
   return fr.coat ? 1.0f - m.clearcoat * fresnel_schlick(0.04f, cos_oh) : 1.0f;
 }
 
-// The share of the Lambertian base under the specular layer: (1 - F(cos_o)) (1 - F(cos_i)),
-// normalised by 1 - F_avg (the cosine-weighted mean of Schlick's F, f0 + (1 - f0) / 21), so
-// that the base reflects exactly 1 - F(cos_o) of what arrives from wo, symmetrically in wo
-// and wi. Appendix B's (1 - F(wo.h)) instead creates energy at grazing angles (a white
-// dielectric would reflect up to 1.8 times what it receives).
-float pbr_diffuse_weight(PbrFrame fr, float cos_i) {
+// The share of the Lambertian base under the specular layer: (1 - E_s(cos_o)) (1 - E_s(cos_i)),
+// E_s the directional albedo of the specular lobe (ggx_schlick_albedo), normalised by
+// 1 - E_s_avg, so that the base reflects exactly 1 - E_s(cos_o) of what arrives from wo,
+// symmetrically in wo and wi: a white dielectric reflects all it receives at every roughness.
+// Appendix B's (1 - F(wo.h)) instead creates energy at grazing angles (a white dielectric
+// would reflect up to 1.8 times what it receives); 1 - F(cos) in place of 1 - E_s(cos)
+// loses it on rough surfaces, whose specular lobe reflects far less than F(cos) at grazing
+// angles (roughness 1 at cos_o 0.1: F 0.61, E_s 0.04). From inside (eta < 1, transmission)
+// the weight stays on Schlick's F of the transmitted cosine, which knows total internal reflection.
+float pbr_diffuse_weight(PbrFrame fr, float cos_i, float alpha) {
   float f0 = f0_from_ior(fr.eta);
-  float f_avg = f0 + (1.0f - f0) / 21.0f;
-  return (1.0f - fresnel_schlick_dielectric(fr.cos_o, fr.eta)) * (1.0f - fresnel_schlick_dielectric(cos_i, fr.eta)) /
-         (1.0f - f_avg);
+  if (fr.eta < 1.0f) {
+    float f_avg = f0 + (1.0f - f0) / 21.0f;
+    return (1.0f - fresnel_schlick_dielectric(fr.cos_o, fr.eta)) *
+           (1.0f - fresnel_schlick_dielectric(cos_i, fr.eta)) / (1.0f - f_avg);
+  }
+  return (1.0f - ggx_schlick_albedo(f0, fr.cos_o, alpha)) * (1.0f - ggx_schlick_albedo(f0, cos_i, alpha)) /
+         (1.0f - ggx_schlick_average(f0, alpha));
 }
 
 // f cos_i of the non-delta lobes.
@@ -201,7 +232,8 @@ vec3 pbr_eval(PbrParams m, vec3 n_out, vec3 wo, vec3 wi) {
       f += pbr_base_fresnel(m, fr.eta, cos_oh) * ggx_reflection(fr.n, wo, wi, h, alpha);
       f += m.metallic * ggx_multiple_scattering(m.base_color, fr.cos_o, ci, alpha);
     }
-    f += (1.0f - m.metallic) * (1.0f - m.transmission) * pbr_diffuse_weight(fr, ci) * OT_INV_PI * ci * m.base_color;
+    f += (1.0f - m.metallic) * (1.0f - m.transmission) * pbr_diffuse_weight(fr, ci, alpha) * OT_INV_PI * ci *
+         m.base_color;
     f *= pbr_coat_attenuation(m, fr, cos_oh);
   } else if (ci < 0.0f && alpha >= OT_GGX_DELTA_ALPHA && m.transmission > 0.0f) {
     f = (1.0f - m.metallic) * m.transmission * ggx_transmission(fr, wo, wi, alpha).x * m.base_color;

@@ -3,7 +3,7 @@
 // tightly, so the table's floats upload as they are). The C++ mirror (material_kernels.h)
 // holds the table as a member and defines the same ggx_energy_at.
 layout(std140, binding = OT_UBO_GGX_ENERGY) uniform GgxEnergyBlock {
-  vec4 ggx_energy4[(OT_GGX_ENERGY_N * OT_GGX_ENERGY_N + OT_GGX_ENERGY_N) / 4];
+  vec4 ggx_energy4[2 * OT_GGX_ENERGY_E5 / 4];
 };
 
 float ggx_energy_at(uint i) { return ggx_energy4[i >> 2u][i & 3u]; }

@@ -1,6 +1,6 @@
 // A glTF material at a surface point: PbrMaterial's factors (layout.h) times its textures
 // (texture.glsl; base colour and emission sRGB, metallic-roughness G roughness and B
-// metallic), times the vertex colour (COLOR_0), tangent-space normal maps with the
+// metallic, clear coat R, clear-coat roughness G), times the vertex colour (COLOR_0), tangent-space normal maps with the
 // bitangent sign in the tangent's w (glTF: b = cross(n, t.xyz) t.w; the map's green is +b),
 // and the alpha mode. The result feeds pbr.glsl. Shared by GLSL and the C++ tests (needs
 // sampling.glsl, pbr.glsl and texture.glsl first).
@@ -61,9 +61,11 @@ PbrSurface pbr_surface(PbrMaterial m, vec4 uv, vec4 vertex_color, vec3 n, vec4 t
   if (m.clearcoat_normal_texture.texture != OT_NO_TEXTURE) {
     coat_normal = normal_from_map(n, tangent, vec3(pbr_texture(m.clearcoat_normal_texture, uv, lod, vec4(0.5f))), 1.0f);
   }
+  float coat = m.clearcoat * pbr_texture(m.clearcoat_texture, uv, lod, vec4(1.0f)).x;
+  float coat_roughness = m.clearcoat_roughness * pbr_texture(m.clearcoat_roughness_texture, uv, lod, vec4(1.0f)).y;
   s.params = PbrParams(vec3(base.x, base.y, base.z), clamp(m.metallic * mr.z, 0.0f, 1.0f),
-                       clamp(m.roughness * mr.y, 0.0f, 1.0f), m.ior, m.transmission, m.clearcoat,
-                       m.clearcoat_roughness, coat_normal);
+                       clamp(m.roughness * mr.y, 0.0f, 1.0f), m.ior, m.transmission, clamp(coat, 0.0f, 1.0f),
+                       clamp(coat_roughness, 0.0f, 1.0f), coat_normal);
   vec4 e = pbr_texture(m.emission_texture, uv, lod, vec4(1.0f));
   s.emission = m.emission * vec3(e.x, e.y, e.z);
   s.alpha = pbr_coverage(m, base.w);
