@@ -66,6 +66,8 @@ def parse_args():
     p = base.arg_parser()
     p.add_argument("--distribution", choices=["MULTI_GGX", "GGX"], default="MULTI_GGX")
     p.add_argument("--expect-bounds", help="x0,y0,z0,x1,y1,z1: the box the imported meshes must fill")
+    p.add_argument("--material", choices=["principled", "spec"], default="principled",
+                   help="principled: Blender's Principled BSDF as made; spec: rebuilt as glTF's BSDF (spec_material)")
     return p.parse_args(base.script_argv())
 
 
@@ -215,6 +217,227 @@ def set_distribution(name):
                 node.distribution = name
 
 
+# --- the spec graph (--material spec) -----------------------------------------------------
+#
+# Each Principled BSDF rebuilt as a node graph of glTF 2.0's BSDF (Appendix B) with
+# KHR_materials_clearcoat, from the same inputs (what the importer linked to the Principled
+# node: textures, normal maps, texture transforms; or its values):
+#   dielectric = (1 - E_s(n.v, roughness)) Lambert(base colour) + specular
+#                specular: GGX (single scattering), Fresnel of ior 1.5 on v.h (a Principled
+#                node with a black base: its specular lobe alone, F0 = Specular x 0.08)
+#   metal      = GGX with F from F0 = base colour (a Principled node with metallic 1, its
+#                distribution --distribution: MULTI_GGX compensates as octrace's metals do)
+#   material   = mix(dielectric, metal, metallic)
+#   coated     = mix(material, GGX(clearcoat roughness, clearcoat normal, F = 1),
+#                    clearcoat x (0.04 + 0.96 (1 - n_c.v)^5))    (KHR_materials_clearcoat's fresnel_coat)
+#   then emission added, alpha as a mix with Transparent.
+# Appendix B's fresnel_mix weights the diffuse by 1 - F(v.h), which depends on the light
+# direction; a Cycles closure's weight cannot, so the base is weighted by 1 - E_s(n.v), the
+# share of the light from v that the specular lobe does not reflect (E_s: its directional
+# albedo, tabulated below; "albedo scaling", how Khronos' sample viewer and three.js apply
+# fresnel_mix to image-based light). Transmission has no translation here.
+
+SPEC_LUT = 64  # E_s's table: n.v and roughness from 0 to 1 in 64 steps each
+
+
+def fresnel_dielectric(c, eta):
+    """Exact unpolarised Fresnel reflectance (Cycles' fresnel_dielectric_cos), c > 0."""
+    g2 = eta * eta - 1.0 + c * c
+    g = numpy.sqrt(numpy.maximum(g2, 0.0))
+    a, b = (g - c) / (g + c), (c * (g + c) - 1.0) / (c * (g - c) + 1.0)
+    return numpy.where(g2 > 0.0, 0.5 * a * a * (1.0 + b * b), 1.0)
+
+
+def specular_albedo_table(ior, n=SPEC_LUT, strata=64):
+    """E_s[roughness][mu]: the directional albedo of Cycles' Principled specular lobe (GGX,
+    alpha = roughness^2, Smith G1(o) G1(i), exact Fresnel of ior on v.h), by visible-normal
+    sampling (Heitz 2018) on strata x strata midpoints: E = mean of F G1(i)."""
+    u1, u2 = numpy.meshgrid((numpy.arange(strata) + 0.5) / strata, (numpy.arange(strata) + 0.5) / strata)
+    u1, u2 = u1.ravel(), u2.ravel()
+    table = numpy.zeros((n, n))
+    for a_i in range(n):
+        alpha = max((a_i / (n - 1)) ** 2, 1e-4)
+        for m_i in range(n):
+            mu = max(m_i / (n - 1), 1e-3)
+            v = numpy.array([math.sqrt(1.0 - mu * mu), 0.0, mu])
+            vh = numpy.array([alpha * v[0], 0.0, v[2]])
+            vh /= numpy.linalg.norm(vh)
+            t1 = numpy.array([0.0, 1.0, 0.0]) if vh[2] > 0.9999 else numpy.cross([0.0, 0.0, 1.0], vh)
+            t1 /= numpy.linalg.norm(t1)
+            t2 = numpy.cross(vh, t1)
+            r, phi = numpy.sqrt(u1), 2.0 * math.pi * u2
+            s = 0.5 * (1.0 + vh[2])
+            p1 = r * numpy.cos(phi)
+            p2 = (1.0 - s) * numpy.sqrt(numpy.maximum(0.0, 1.0 - p1 * p1)) + s * r * numpy.sin(phi)
+            p3 = numpy.sqrt(numpy.maximum(0.0, 1.0 - p1 * p1 - p2 * p2))
+            nh = p1[:, None] * t1 + p2[:, None] * t2 + p3[:, None] * vh
+            h = numpy.stack([alpha * nh[:, 0], alpha * nh[:, 1], numpy.maximum(nh[:, 2], 1e-7)], axis=1)
+            h /= numpy.linalg.norm(h, axis=1)[:, None]
+            vdh = h @ v
+            wi_z = 2.0 * vdh * h[:, 2] - mu
+            ok = (wi_z > 0.0) & (vdh > 0.0)
+            c2 = numpy.clip(wi_z, 1e-7, 1.0) ** 2
+            g1i = 2.0 / (1.0 + numpy.sqrt(1.0 + alpha * alpha * (1.0 - c2) / c2))
+            table[a_i, m_i] = numpy.where(ok, fresnel_dielectric(numpy.clip(vdh, 1e-7, 1.0), ior) * g1i, 0.0).mean()
+    return table
+
+
+_spec_lut_images = {}
+
+
+def spec_lut_image(ior):
+    key = round(ior, 4)
+    if key not in _spec_lut_images:
+        table = specular_albedo_table(ior)
+        image = bpy.data.images.new(f"spec_albedo_ior{key}", SPEC_LUT, SPEC_LUT, float_buffer=True)
+        image.colorspace_settings.name = "Non-Color"
+        rgba = numpy.repeat(table.reshape(-1, 1), 4, axis=1)
+        rgba[:, 3] = 1.0
+        image.pixels.foreach_set(rgba.astype(numpy.float32).ravel())
+        image.pack()
+        _spec_lut_images[key] = image
+    return _spec_lut_images[key]
+
+
+class Graph:
+    """Helpers to wire a material's node tree."""
+
+    def __init__(self, tree):
+        self.nodes, self.links = tree.nodes, tree.links
+
+    def node(self, kind, **props):
+        n = self.nodes.new(kind)
+        for k, v in props.items():
+            setattr(n, k, v)
+        return n
+
+    def feed(self, socket, value):
+        """value: an output socket to link from, or a constant."""
+        if isinstance(value, bpy.types.NodeSocket):
+            self.links.new(value, socket)
+        elif value is not None:
+            socket.default_value = value
+
+    def math(self, op, a, b=None, c=None, clamp=False):
+        n = self.node("ShaderNodeMath", operation=op, use_clamp=clamp)
+        for i, v in enumerate((a, b, c)):
+            self.feed(n.inputs[i], v)
+        return n.outputs[0]
+
+    def facing_cos(self, normal):
+        """|n.v| about a normal (an output socket, or None for the shading normal)."""
+        lw = self.node("ShaderNodeLayerWeight")
+        lw.inputs["Blend"].default_value = 0.5
+        self.feed(lw.inputs["Normal"], normal)
+        return self.math("SUBTRACT", 1.0, lw.outputs["Facing"], clamp=True)
+
+
+def principled_inputs(p):
+    """Each input of a Principled node: the socket linked to it, or its value."""
+    out = {}
+    for s in p.inputs:
+        if s.is_linked:
+            out[s.name] = s.links[0].from_socket
+        elif hasattr(s, "default_value"):
+            v = s.default_value
+            out[s.name] = tuple(v) if hasattr(v, "__len__") else v
+        else:
+            out[s.name] = None  # an unlinked Normal: the shading normal
+    return out
+
+
+def single_lobe_principled(g, distribution, base_color, metallic, roughness, specular, normal):
+    p = g.node("ShaderNodeBsdfPrincipled", distribution=distribution)
+    g.feed(p.inputs["Base Color"], base_color)
+    p.inputs["Metallic"].default_value = metallic
+    g.feed(p.inputs["Roughness"], roughness)
+    p.inputs["Specular"].default_value = specular
+    p.inputs["Specular Tint"].default_value = 0.0
+    p.inputs["Sheen"].default_value = 0.0
+    p.inputs["Clearcoat"].default_value = 0.0
+    p.inputs["Subsurface"].default_value = 0.0
+    p.inputs["Transmission"].default_value = 0.0
+    g.feed(p.inputs["Normal"], normal)
+    return p.outputs["BSDF"]
+
+
+def spec_material(mat, p, distribution):
+    """Replaces the Principled node p of mat by the spec graph (see above)."""
+    x = principled_inputs(p)
+    if isinstance(x["Transmission"], bpy.types.NodeSocket) or x["Transmission"] > 0.0:
+        fail(f"material {mat.name}: transmission has no translation in the spec graph")
+    if not isinstance(x["IOR"], float):
+        fail(f"material {mat.name}: a textured IOR has no translation in the spec graph")
+    ior = max(x["IOR"], 1.0 + 1e-4)
+    specular = ((ior - 1.0) / (ior + 1.0)) ** 2 / 0.08
+    consumers = [link.to_socket for link in p.outputs["BSDF"].links]
+    mat.node_tree.nodes.remove(p)
+    g = Graph(mat.node_tree)
+    rough = g.math("ADD", x["Roughness"], 0.0, clamp=True)
+    # The diffuse base: Lambert of base colour x (1 - E_s(n.v, roughness)).
+    lut = g.node("ShaderNodeTexImage", image=spec_lut_image(ior), interpolation="Linear", extension="EXTEND")
+    scale, half = (SPEC_LUT - 1.0) / SPEC_LUT, 0.5 / SPEC_LUT  # texel centres hold the nodes
+    uv = g.node("ShaderNodeCombineXYZ")
+    g.feed(uv.inputs["X"], g.math("MULTIPLY_ADD", g.facing_cos(x["Normal"]), scale, half))
+    g.feed(uv.inputs["Y"], g.math("MULTIPLY_ADD", rough, scale, half))
+    g.links.new(uv.outputs["Vector"], lut.inputs["Vector"])
+    weight = g.math("SUBTRACT", 1.0, lut.outputs["Color"], clamp=True)
+    tint = g.node("ShaderNodeMixRGB", blend_type="MULTIPLY")
+    tint.inputs["Fac"].default_value = 1.0
+    g.feed(tint.inputs["Color1"], x["Base Color"])
+    g.feed(tint.inputs["Color2"], weight)
+    diffuse = g.node("ShaderNodeBsdfDiffuse")
+    diffuse.inputs["Roughness"].default_value = 0.0  # Lambert
+    g.links.new(tint.outputs["Color"], diffuse.inputs["Color"])
+    g.feed(diffuse.inputs["Normal"], x["Normal"])
+    spec = single_lobe_principled(g, "GGX", (0.0, 0.0, 0.0, 1.0), 0.0, rough, specular, x["Normal"])
+    dielectric = g.node("ShaderNodeAddShader")
+    g.links.new(diffuse.outputs["BSDF"], dielectric.inputs[0])
+    g.links.new(spec, dielectric.inputs[1])
+    metal = single_lobe_principled(g, distribution, x["Base Color"], 1.0, rough, 0.5, x["Normal"])
+    body = g.node("ShaderNodeMixShader")
+    g.feed(body.inputs["Fac"], g.math("ADD", x["Metallic"], 0.0, clamp=True))
+    g.links.new(dielectric.outputs["Shader"], body.inputs[1])
+    g.links.new(metal, body.inputs[2])
+    out = body.outputs["Shader"]
+    if isinstance(x["Clearcoat"], bpy.types.NodeSocket) or x["Clearcoat"] > 0.0:
+        coat = g.node("ShaderNodeBsdfGlossy", distribution="GGX")
+        coat.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+        g.feed(coat.inputs["Roughness"], x["Clearcoat Roughness"])
+        g.feed(coat.inputs["Normal"], x["Clearcoat Normal"])
+        m5 = g.math("POWER", g.math("SUBTRACT", 1.0, g.facing_cos(x["Clearcoat Normal"])), 5.0)
+        fresnel = g.math("MULTIPLY_ADD", m5, 0.96, 0.04)
+        coated = g.node("ShaderNodeMixShader")
+        g.feed(coated.inputs["Fac"], g.math("MULTIPLY", x["Clearcoat"], fresnel, clamp=True))
+        g.links.new(out, coated.inputs[1])
+        g.links.new(coat.outputs["BSDF"], coated.inputs[2])
+        out = coated.outputs["Shader"]
+    emission = g.node("ShaderNodeEmission")
+    g.feed(emission.inputs["Color"], x["Emission"])
+    g.feed(emission.inputs["Strength"], x["Emission Strength"])
+    lit = g.node("ShaderNodeAddShader")
+    g.links.new(out, lit.inputs[0])
+    g.links.new(emission.outputs["Emission"], lit.inputs[1])
+    out = lit.outputs["Shader"]
+    if isinstance(x["Alpha"], bpy.types.NodeSocket) or x["Alpha"] < 1.0:
+        cut = g.node("ShaderNodeMixShader")
+        g.feed(cut.inputs["Fac"], x["Alpha"])
+        g.links.new(g.node("ShaderNodeBsdfTransparent").outputs["BSDF"], cut.inputs[1])
+        g.links.new(out, cut.inputs[2])
+        out = cut.outputs["Shader"]
+    for socket in consumers:
+        g.links.new(out, socket)
+
+
+def rebuild_as_spec(distribution):
+    for mat in list(bpy.data.materials):
+        if not mat.node_tree:
+            continue
+        for p in [n for n in mat.node_tree.nodes if n.type == "BSDF_PRINCIPLED"]:
+            spec_material(mat, p, distribution)
+    print(f"cycles_gltf.py: materials rebuilt as the spec graph ({len(_spec_lut_images)} albedo table(s))")
+
+
 def build_scene(path, args):
     with open(path) as f:
         s = json.load(f)
@@ -236,6 +459,8 @@ def build_scene(path, args):
         else:
             fail(f"{path}: objects[{i}]: type {kind} has no translation here")
     set_distribution(args.distribution)
+    if args.material == "spec":
+        rebuild_as_spec(args.distribution)
     bpy.context.view_layer.update()
     if args.expect_bounds:
         check_bounds(args.expect_bounds)

@@ -17,7 +17,8 @@ the model).
   docs/fidelity/fidelity.py [--cases LIST] [--size N] [--spp N] [--cycles-spp N] [--quick]
       [--max-depth D] [--octrace PATH] [--octrace-label TEXT] [--blender PATH] [--cycles-threads T]
       [--renderers octrace,cycles] [--work DIR] [--docs DIR] [--check-world] [--no-check-world]
-      [--distribution MULTI_GGX|GGX] [--no-cache] [--no-noise-floor] [--report-only]
+      [--distribution MULTI_GGX|GGX] [--cycles-material principled,spec] [--no-cache]
+      [--no-noise-floor] [--report-only]
 
 Before rendering it checks the environment's orientation (--check-world does only that):
 a test map with one colour per axis direction, seen by each renderer along -z, +x, +y and,
@@ -31,7 +32,14 @@ its accessors' bounds give in octrace's coordinates (y up), so a wrong axis conv
 fails there. --report-only renders nothing and writes results.md and the images from the
 renders --work holds (whatever settings made them). --renderers cycles renders the Cycles half alone (its PNGs under --work) and writes no
 results. Errors are one line, "fidelity.py: error: ..."; the exit status is 1 on an error,
-2 when a case fails the -22 dB line, 0 when every case passes."""
+2 when a case fails the -22 dB line, 0 when every case passes.
+
+--cycles-material picks the Cycles reference(s), a comma list: "principled" (the default)
+renders what Blender's glTF importer made, Principled BSDFs (Blender 3.4's: Disney diffuse,
+no Fresnel weighting of the diffuse, Disney's clear coat); "spec" rebuilds each Principled
+BSDF as glTF 2.0's BSDF (Appendix B, KHR_materials_clearcoat) from the same inputs
+(cycles_gltf.py spec_material says how). Each reference gets its own row, noise floor and
+images (CASE.png, CASE-diff.png for principled; CASE-spec.png, CASE-spec-diff.png for spec)."""
 import argparse
 import datetime
 import hashlib
@@ -67,6 +75,8 @@ MODELS = {
 GRID = "SphereGrid"
 CASES = list(MODELS) + [GRID]
 GRID_COLOR = [0.9, 0.55, 0.35]
+# --cycles-material: (what results.md calls the reference, the suffix of its file names).
+REFERENCES = {"principled": ("Cycles, Principled BSDF", ""), "spec": ("Cycles, spec graph", "-spec")}
 
 
 def fail(what):
@@ -92,6 +102,8 @@ def parse_args(argv=None):
     p.add_argument("--cycles-threads", type=int, default=2)
     p.add_argument("--distribution", choices=["MULTI_GGX", "GGX"], default="MULTI_GGX")
     p.add_argument("--renderers", default="octrace,cycles")
+    p.add_argument("--cycles-material", default="principled",
+                   help="comma list of the Cycles references: principled (Blender's own material), spec (glTF's BSDF)")
     p.add_argument("--work", default=os.path.join(ROOT, "build", "fidelity"))
     p.add_argument("--docs", default=HERE, help="where scenes/, images/ and results.md go")
     p.add_argument("--check-world", action="store_true", help="only check the environment's orientation")
@@ -106,6 +118,12 @@ def parse_args(argv=None):
     a.cycles_spp = a.cycles_spp or a.spp
     a.cases = [c for c in a.cases.split(",") if c]
     a.renderers = [r for r in a.renderers.split(",") if r]
+    a.cycles_materials = [m for m in a.cycles_material.split(",") if m]
+    for m in a.cycles_materials:
+        if m not in REFERENCES:
+            fail(f"--cycles-material: unknown reference {m} (expected {', '.join(REFERENCES)})")
+    if not a.cycles_materials:
+        fail("--cycles-material: no reference")
     for c in a.cases:
         if c not in CASES:
             fail(f"--cases: unknown case {c} (expected {', '.join(CASES)})")
@@ -301,18 +319,21 @@ def expected_bounds(scene):
     return None if not points else (np.min(points, axis=0), np.max(points, axis=0))
 
 
-def cycles_cache_key(a, scene, size, spp, max_depth, seed):
+def cycles_cache_key(a, scene, size, spp, max_depth, seed, material="principled"):
     """What a Cycles render depends on: the scene file, the two scripts, the settings."""
     h = hashlib.sha256()
     for path in (scene, os.path.join(HERE, "cycles_gltf.py"), CYCLES_SCENE):
         with open(path, "rb") as f:
             h.update(f.read())
+    # The principled reference's key is what it was before there was a choice.
     h.update(repr((a.blender, size, spp, max_depth, seed, a.distribution)).encode())
+    if material != "principled":
+        h.update(material.encode())
     return h.hexdigest()
 
 
-def render_cycles(a, scene, out, size, spp, max_depth, seed=0):
-    key, sidecar = cycles_cache_key(a, scene, size, spp, max_depth, seed), out + ".key.json"
+def render_cycles(a, scene, out, size, spp, max_depth, seed=0, material="principled"):
+    key, sidecar = cycles_cache_key(a, scene, size, spp, max_depth, seed, material), out + ".key.json"
     cached = None
     if not a.no_cache and os.path.exists(sidecar) and os.path.exists(out):
         with open(sidecar) as f:
@@ -325,7 +346,8 @@ def render_cycles(a, scene, out, size, spp, max_depth, seed=0):
     else:
         cmd = [a.blender, "-b", "--factory-startup", "-P", os.path.join(HERE, "cycles_gltf.py"), "--", scene, out,
                "--spp", str(spp), "--width", str(size), "--height", str(size), "--max-depth", str(max_depth),
-               "--seed", str(seed), "--threads", str(a.cycles_threads), "--distribution", a.distribution]
+               "--seed", str(seed), "--threads", str(a.cycles_threads), "--distribution", a.distribution,
+               "--material", material]
         bounds = expected_bounds(scene)
         if bounds is not None:
             cmd.append("--expect-bounds=" + ",".join(f"{v:.6g}" for v in np.concatenate(bounds)))
@@ -421,25 +443,26 @@ def half(img):
     return np.round((x[0::2, 0::2] + x[1::2, 0::2] + x[0::2, 1::2] + x[1::2, 1::2]) / 4.0).astype(np.uint8)
 
 
-def noise_floor(a, case, scene, cycles):
+def noise_floor(a, case, scene, cycles, material="principled"):
     """Cycles against itself with another seed, same settings: the score noise alone gives."""
-    out = os.path.join(a.work, f"{case}.cycles-seed1.exr")
-    print(f"fidelity: {case}: cycles with seed 1 (the noise floor)", flush=True)
-    rgb, mask, _ = render_cycles(a, scene, out, a.size, a.cycles_spp, a.max_depth, seed=1)
+    out = os.path.join(a.work, f"{case}.cycles{REFERENCES[material][1]}-seed1.exr")
+    print(f"fidelity: {case}: cycles ({material}) with seed 1 (the noise floor)", flush=True)
+    rgb, mask, _ = render_cycles(a, scene, out, a.size, a.cycles_spp, a.max_depth, seed=1, material=material)
     first = fm.opaque_rgba(fm.srgb8(cycles[0]))
     return fm.fidelity_db(first, fm.opaque_rgba(fm.srgb8(rgb)), mask | cycles[1])
 
 
-def compare(case, renders, images_dir):
-    (o_rgb, o_mask, o_s), (c_rgb, c_mask, c_s) = renders["octrace"], renders["cycles"]
+def compare(case, renders, images_dir, material="principled"):
+    name, suffix = REFERENCES[material]
+    (o_rgb, o_mask, o_s), (c_rgb, c_mask, c_s) = renders["octrace"], renders["cycles" + suffix]
     o8, c8 = fm.opaque_rgba(fm.srgb8(o_rgb)), fm.opaque_rgba(fm.srgb8(c_rgb))
     mask = o_mask | c_mask
     db = fm.fidelity_db(o8, c8, mask)
     side = (lambda img: img) if o8.shape[1] <= 256 else half  # the pair at most 512 px wide
-    fm.write_png(os.path.join(images_dir, case + ".png"),
+    fm.write_png(os.path.join(images_dir, case + suffix + ".png"),
                  np.concatenate([side(o8[..., :3]), side(c8[..., :3])], axis=1))
-    fm.write_png(os.path.join(images_dir, case + "-diff.png"), fm.difference_image(o8, c8, mask))
-    return {"case": case, "db": db, "pass": fm.passes(db), "octrace_s": o_s, "cycles_s": c_s,
+    fm.write_png(os.path.join(images_dir, case + suffix + "-diff.png"), fm.difference_image(o8, c8, mask))
+    return {"case": case, "reference": name, "suffix": suffix, "db": db, "pass": fm.passes(db), "octrace_s": o_s, "cycles_s": c_s,
             "model_share": float(mask.mean()), "mask_iou": float((o_mask & c_mask).sum() / max(1, mask.sum()))}
 
 
@@ -450,10 +473,10 @@ def seconds(r, key):
 def result_line(a, r):
     spp = f"{a.spp} / {a.cycles_spp}"
     if "error" in r:
-        return (f"| {r['case']} | - | error: {r['error']} | - | {seconds(r, 'octrace_s')} | "
+        return (f"| {r['case']} | {r['reference']} | - | error: {r['error']} | - | {seconds(r, 'octrace_s')} | "
                 f"{seconds(r, 'cycles_s')} | {spp} | - | - |")
     floor = f"{r['floor_db']:.1f}" if "floor_db" in r else "-"
-    return (f"| {r['case']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {floor} | {seconds(r, 'octrace_s')} | "
+    return (f"| {r['case']} | {r['reference']} | {r['db']:.1f} | {'pass' if r['pass'] else 'FAIL'} | {floor} | {seconds(r, 'octrace_s')} | "
             f"{seconds(r, 'cycles_s')} | {spp} | {100 * r['model_share']:.1f} % | {r['mask_iou']:.3f} |")
 
 
@@ -484,23 +507,29 @@ def write_results(a, rows, path):
              f"octrace max_depth {a.max_depth} = Cycles {a.max_depth - 1} bounces, studio HDRI; "
              f"{octrace_version}, {blender_version}.", "",
              "    docs/fidelity/fidelity.py " + shlex.join(sys.argv[1:]), "",
-             "| case | dB | result | noise floor dB | octrace s | Cycles s | spp (octrace / Cycles) | model pixels "
-             "| masks' IoU |", "|---|---|---|---|---|---|---|---|---|"]
+             "| case | reference | dB | result | noise floor dB | octrace s | Cycles s | spp (octrace / Cycles) "
+             "| model pixels | masks' IoU |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(result_line(a, r))
-    lines += ["", "Noise floor: Cycles against Cycles with another seed (same spp and settings), the score",
+    lines += ["", "Reference: \"Cycles, Principled BSDF\" is Blender's own material as its glTF importer makes it",
+              "(Blender 3.4: Disney diffuse, the diffuse not weighted by the specular's Fresnel, Disney's clear coat);",
+              "\"Cycles, spec graph\" is each of those Principled BSDFs rebuilt by `cycles_gltf.py --material spec`",
+              "as glTF 2.0's BSDF (Appendix B with KHR_materials_clearcoat) from the same inputs: not Blender's material.",
+              "", "Noise floor: Cycles against Cycles with another seed (same spp and settings), the score",
               "that sampling noise alone gives: a case's dB near it says the renderers differ by little more",
               "than noise (the metric squares a delta that is already squared, so rare bright samples weigh much).",
               "", "Model pixels: the share of the image where either renderer's camera rays hit the model;",
               "masks' IoU: where both do over where either does (1 when the silhouettes agree exactly).",
               "octrace's seconds exclude its set-up, Cycles' its scene import (each renderer's own count).", "",
               "Per case, `images/CASE.png` is octrace (left) beside Cycles (right), each at half size",
-              "above 256 px, and",
+              "above 256 px (`images/CASE-spec.png` beside the spec graph), and",
               "`images/CASE-diff.png` the delta: white where equal, red by 4 sqrt(delta / 35215) (full red from",
               "a quarter of the largest colour distance, the same scale in every case), grey outside the model.", ""]
     for r in [r for r in rows if "error" not in r]:
-        lines += [f"### {r['case']}", "", f"![{r['case']}: octrace, Cycles](images/{r['case']}.png) "
-                  f"![{r['case']}: difference](images/{r['case']}-diff.png)", ""]
+        name = r["case"] + r["suffix"]
+        lines += [f"### {r['case']} against {r['reference']}", "",
+                  f"![{r['case']}: octrace, {r['reference']}](images/{name}.png) "
+                  f"![{r['case']}: difference](images/{name}-diff.png)", ""]
     with open(path, "w") as f:
         f.write("\n".join(lines))
 
@@ -508,12 +537,18 @@ def write_results(a, rows, path):
 def render_case(a, case, scene):
     """{renderer: (rgb, mask, seconds)} and {renderer: the line saying why it failed}."""
     renders, errors = {}, {}
-    for r in a.renderers:
-        spp = a.spp if r == "octrace" else a.cycles_spp
+    jobs = [(r, None) for r in a.renderers if r == "octrace"]
+    jobs += [("cycles", m) for m in a.cycles_materials if "cycles" in a.renderers]
+    for kind, material in jobs:
+        r = kind if material is None else kind + REFERENCES[material][1]
+        spp = a.spp if kind == "octrace" else a.cycles_spp
         out = os.path.join(a.work, f"{case}.{r}.exr")
         print(f"fidelity: {case}: {r}, {a.size} px, {spp} spp", flush=True)
         try:
-            renders[r] = RENDER[r](a, scene, out, a.size, spp, a.max_depth)
+            if material is None:
+                renders[r] = RENDER[kind](a, scene, out, a.size, spp, a.max_depth)
+            else:
+                renders[r] = render_cycles(a, scene, out, a.size, spp, a.max_depth, material=material)
         except RenderFailed as e:
             errors[r] = str(e)
             print(f"fidelity: {case}: {e}", file=sys.stderr, flush=True)
@@ -538,20 +573,23 @@ def main(argv=None):
     for case in a.cases:
         scene = write_scene(case, scenes_dir)
         renders, errors = render_case(a, case, scene)
-        floor = {}
-        if "cycles" in renders and not a.no_noise_floor:
-            try:
-                floor["floor_db"] = noise_floor(a, case, scene, renders["cycles"])
-                print(f"fidelity: {case}: noise floor {floor['floor_db']:.2f} dB", flush=True)
-            except RenderFailed as e:
-                print(f"fidelity: {case}: noise floor: {e}", file=sys.stderr, flush=True)
-        if errors:
-            rows.append({"case": case, "error": "; ".join(errors.values()),
-                         **{f"{r}_s": renders[r][2] for r in renders}})
-        elif len(renders) == 2:
-            rows.append({**compare(case, renders, images_dir), **floor})
-            print(f"fidelity: {case}: {rows[-1]['db']:.2f} dB ({'pass' if rows[-1]['pass'] else 'FAIL'})",
-                  flush=True)
+        for material in a.cycles_materials:
+            name, suffix = REFERENCES[material]
+            floor = {}
+            if "cycles" + suffix in renders and not a.no_noise_floor:
+                try:
+                    floor["floor_db"] = noise_floor(a, case, scene, renders["cycles" + suffix], material)
+                    print(f"fidelity: {case}: {name}: noise floor {floor['floor_db']:.2f} dB", flush=True)
+                except RenderFailed as e:
+                    print(f"fidelity: {case}: noise floor: {e}", file=sys.stderr, flush=True)
+            if errors:
+                rows.append({"case": case, "reference": name, "error": "; ".join(errors.values()),
+                             **({"octrace_s": renders["octrace"][2]} if "octrace" in renders else {}),
+                             **({"cycles_s": renders["cycles" + suffix][2]} if "cycles" + suffix in renders else {})})
+            elif "octrace" in renders and "cycles" + suffix in renders:
+                rows.append({**compare(case, renders, images_dir, material), **floor})
+                print(f"fidelity: {case}: {name}: {rows[-1]['db']:.2f} dB "
+                      f"({'pass' if rows[-1]['pass'] else 'FAIL'})", flush=True)
     if len(a.renderers) == 2 and rows:
         write_results(a, rows, os.path.join(a.docs, "results.md"))
         print(f"fidelity: wrote {os.path.join(a.docs, 'results.md')}")
