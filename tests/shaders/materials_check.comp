@@ -48,7 +48,7 @@ void main() {
   TextureRef none = TextureRef(OT_NO_TEXTURE, 0.0f, vec2(0.0f), vec2(1.0f), 0u, 0u);
   TextureRef map = TextureRef(1u, 0.0f, vec2(0.0f), vec2(1.0f), 1u, 0u);
   PbrMaterial pm = PbrMaterial(vec4(1.0f), ref, vec3(0.0f), 1.0f, none, 0.7f, 1.5f, 0.0f, 0.0f, map, 0.0f, 0.8f, 0.5f,
-                               OT_ALPHA_MASK, map, none);
+                               OT_ALPHA_MASK, map, none, none, none);
   PbrSurface ps = pbr_surface(pm, vec4(b.xy, c.xy), vec4(1.0f), n, vec4(a.xyz, c.w - 0.5f), b.z);
   check_out[7u * i + 6u] = vec4(ps.normal, ps.params.roughness + ps.params.base_color.x + ps.alpha);
 }
