@@ -121,8 +121,8 @@ TEST(MaterialsGpu, DriverAgreesWithTheCppCompilation) {
     gpu::TextureRef ref{std::uint32_t(i % 3), 0.4f, vec2(0.1f, -0.2f), vec2(1.5f, 0.75f), 0u, 0u};
     gpu::TextureRef none{OT_NO_TEXTURE, 0.0f, vec2(0.0f), vec2(1.0f), 0u, 0u},
         map{1u, 0.0f, vec2(0.0f), vec2(1.0f), 1u, 0u};
-    gpu::PbrMaterial pm{vec4(1.0f), ref, vec3(0.0f), 1.0f, none, 0.7f,          1.5f, 0.0f,
-                        0.0f,       map, 0.0f,       0.8f, 0.5f, OT_ALPHA_MASK, map,  none};
+    gpu::PbrMaterial pm{vec4(1.0f), ref,  vec3(0.0f), 1.0f, none,          0.7f, 1.5f, 0.0f, 0.0f,
+                        map,        0.0f, 0.8f,       0.5f, OT_ALPHA_MASK, map,  none, none, none};
     auto ps = sk.pbr_surface(pm, vec4(ib.x, ib.y, ic.x, ic.y), vec4(1.0f), nz, vec4(vec3(ia), ic.w - 0.5f), ib.z);
     const vec4 cpu[7] = {vec4(s.weight, s.pdf),
                          vec4(s.wi, s.specular ? 1.0f : 0.0f),
