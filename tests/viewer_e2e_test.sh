@@ -8,17 +8,9 @@
 # Run with OCTRACE (the binary) set.
 set -u
 O=$OCTRACE
-T=$(mktemp -d)
-pid=""
-cleanup() {
-  [ -n "$pid" ] && kill "$pid" 2> /dev/null
-  rm -rf "$T"
-}
-trap cleanup EXIT
+NAME="viewer end-to-end"
 . "$(dirname "$0")/lib.sh"
 . "$(dirname "$0")/viewer_lib.sh"
-NAME="viewer end-to-end"
-cd "$T" || exit 1
 
 # 640 x 400 window, fov 40: the sphere (radius 0.8 at the origin, camera at z = 5) covers
 # a disc of about 88 pixels' radius about the centre (320, 200).

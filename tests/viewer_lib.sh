@@ -1,6 +1,16 @@
-# Helpers the viewer's end-to-end tests share, sourced after lib.sh in their scratch
-# folder: start_viewer runs `octrace view` ($O) with --verbose as $pid, its log in log.txt
-# and its stderr in err.txt, and finds its window, $wid. NAME names the test in finish.
+# Helpers the viewer's end-to-end tests share, sourced after lib.sh. It makes a scratch
+# folder, $T, and enters it; on exit it kills the viewer if still running and removes $T.
+# start_viewer runs `octrace view` ($O) with --verbose as $pid, its log in log.txt and its
+# stderr in err.txt, and finds its window, $wid. NAME names the test in finish.
+
+T=$(mktemp -d)
+cd "$T" || exit 1
+pid=""
+cleanup() {
+  [ -n "$pid" ] && kill "$pid" 2> /dev/null
+  rm -rf "$T"
+}
+trap cleanup EXIT
 
 # Mean colour of a region, "R G B" in 0..255: rgb FILE X Y W H
 rgb() {

@@ -10,17 +10,9 @@
 # Run with OCTRACE (the binary) set.
 set -u
 O=$OCTRACE
-T=$(mktemp -d)
-pid=""
-cleanup() {
-  [ -n "$pid" ] && kill "$pid" 2> /dev/null
-  rm -rf "$T"
-}
-trap cleanup EXIT
+NAME="viewer panel"
 . "$(dirname "$0")/lib.sh"
 . "$(dirname "$0")/viewer_lib.sh"
-NAME="viewer panel"
-cd "$T" || exit 1
 
 python3 - << 'PY'
 import struct
