@@ -223,8 +223,13 @@ def set_distribution(name):
 # KHR_materials_clearcoat, from the same inputs (what the importer linked to the Principled
 # node: textures, normal maps, texture transforms; or its values):
 #   dielectric = (1 - E_s(n.v, roughness)) Lambert(base colour) + specular
-#                specular: GGX (single scattering), Fresnel of ior 1.5 on v.h (a Principled
-#                node with a black base: its specular lobe alone, F0 = Specular x 0.08)
+#                specular: GGX (single scattering) with Schlick's Fresnel of F0 from ior
+#                on v.h, as Appendix B has it: a Glossy BSDF (F = 1) weighted by
+#                E_s / E_1 (n.v, roughness), so that its directional albedo is E_s, the
+#                Schlick lobe's (exactly so for a smooth lobe, where the weight is
+#                Schlick's F of n.v). Blender's Principled specular uses the exact
+#                Fresnel instead, up to 25 % above Schlick's at ior 1.5 (cos 0.5: 0.089
+#                against 0.070).
 #   metal      = GGX with F from F0 = base colour (a Principled node with metallic 1, its
 #                distribution --distribution: MULTI_GGX compensates as octrace's metals do)
 #   material   = mix(dielectric, metal, metallic)
@@ -240,21 +245,20 @@ def set_distribution(name):
 SPEC_LUT = 64  # E_s's table: n.v and roughness from 0 to 1 in 64 steps each
 
 
-def fresnel_dielectric(c, eta):
-    """Exact unpolarised Fresnel reflectance (Cycles' fresnel_dielectric_cos), c > 0."""
-    g2 = eta * eta - 1.0 + c * c
-    g = numpy.sqrt(numpy.maximum(g2, 0.0))
-    a, b = (g - c) / (g + c), (c * (g + c) - 1.0) / (c * (g - c) + 1.0)
-    return numpy.where(g2 > 0.0, 0.5 * a * a * (1.0 + b * b), 1.0)
+def fresnel_schlick(c, ior):
+    """Schlick's Fresnel of F0 = ((ior - 1) / (ior + 1))^2, glTF's, c > 0."""
+    f0 = ((ior - 1.0) / (ior + 1.0)) ** 2
+    return f0 + (1.0 - f0) * (1.0 - c) ** 5
 
 
 def specular_albedo_table(ior, n=SPEC_LUT, strata=64):
-    """E_s[roughness][mu]: the directional albedo of Cycles' Principled specular lobe (GGX,
-    alpha = roughness^2, Smith G1(o) G1(i), exact Fresnel of ior on v.h), by visible-normal
-    sampling (Heitz 2018) on strata x strata midpoints: E = mean of F G1(i)."""
+    """[roughness][mu] -> (E_s, E_1): the directional albedos of a GGX lobe (alpha =
+    roughness^2, Smith G1(o) G1(i), as Cycles' Glossy BSDF) with Schlick's F of ior on v.h
+    and with F = 1, by visible-normal sampling (Heitz 2018) on strata x strata midpoints:
+    E = mean of F G1(i)."""
     u1, u2 = numpy.meshgrid((numpy.arange(strata) + 0.5) / strata, (numpy.arange(strata) + 0.5) / strata)
     u1, u2 = u1.ravel(), u2.ravel()
-    table = numpy.zeros((n, n))
+    table = numpy.zeros((n, n, 2))
     for a_i in range(n):
         alpha = max((a_i / (n - 1)) ** 2, 1e-4)
         for m_i in range(n):
@@ -278,7 +282,9 @@ def specular_albedo_table(ior, n=SPEC_LUT, strata=64):
             ok = (wi_z > 0.0) & (vdh > 0.0)
             c2 = numpy.clip(wi_z, 1e-7, 1.0) ** 2
             g1i = 2.0 / (1.0 + numpy.sqrt(1.0 + alpha * alpha * (1.0 - c2) / c2))
-            table[a_i, m_i] = numpy.where(ok, fresnel_dielectric(numpy.clip(vdh, 1e-7, 1.0), ior) * g1i, 0.0).mean()
+            f = fresnel_schlick(numpy.clip(vdh, 0.0, 1.0), ior)
+            table[a_i, m_i, 0] = numpy.where(ok, f * g1i, 0.0).mean()
+            table[a_i, m_i, 1] = numpy.where(ok, g1i, 0.0).mean()
     return table
 
 
@@ -291,8 +297,12 @@ def spec_lut_image(ior):
         table = specular_albedo_table(ior)
         image = bpy.data.images.new(f"spec_albedo_ior{key}", SPEC_LUT, SPEC_LUT, float_buffer=True)
         image.colorspace_settings.name = "Non-Color"
-        rgba = numpy.repeat(table.reshape(-1, 1), 4, axis=1)
-        rgba[:, 3] = 1.0
+        # R: E_s (the diffuse base's weight is 1 - R); G: E_s / E_1 (the Glossy lobe's weight).
+        e_s, e_1 = table[..., 0].reshape(-1), table[..., 1].reshape(-1)
+        rgba = numpy.ones((e_s.size, 4))
+        rgba[:, 0] = e_s
+        rgba[:, 1] = numpy.where(e_1 > 1e-9, e_s / numpy.maximum(e_1, 1e-9), fresnel_schlick(1e-3, ior))
+        rgba[:, 2] = 0.0
         image.pixels.foreach_set(rgba.astype(numpy.float32).ravel())
         image.pack()
         _spec_lut_images[key] = image
@@ -369,7 +379,6 @@ def spec_material(mat, p, distribution):
     if not isinstance(x["IOR"], float):
         fail(f"material {mat.name}: a textured IOR has no translation in the spec graph")
     ior = max(x["IOR"], 1.0 + 1e-4)
-    specular = ((ior - 1.0) / (ior + 1.0)) ** 2 / 0.08
     consumers = [link.to_socket for link in p.outputs["BSDF"].links]
     mat.node_tree.nodes.remove(p)
     g = Graph(mat.node_tree)
@@ -381,7 +390,9 @@ def spec_material(mat, p, distribution):
     g.feed(uv.inputs["X"], g.math("MULTIPLY_ADD", g.facing_cos(x["Normal"]), scale, half))
     g.feed(uv.inputs["Y"], g.math("MULTIPLY_ADD", rough, scale, half))
     g.links.new(uv.outputs["Vector"], lut.inputs["Vector"])
-    weight = g.math("SUBTRACT", 1.0, lut.outputs["Color"], clamp=True)
+    albedo = g.node("ShaderNodeSeparateRGB")
+    g.links.new(lut.outputs["Color"], albedo.inputs["Image"])
+    weight = g.math("SUBTRACT", 1.0, albedo.outputs["R"], clamp=True)
     tint = g.node("ShaderNodeMixRGB", blend_type="MULTIPLY")
     tint.inputs["Fac"].default_value = 1.0
     g.feed(tint.inputs["Color1"], x["Base Color"])
@@ -390,7 +401,14 @@ def spec_material(mat, p, distribution):
     diffuse.inputs["Roughness"].default_value = 0.0  # Lambert
     g.links.new(tint.outputs["Color"], diffuse.inputs["Color"])
     g.feed(diffuse.inputs["Normal"], x["Normal"])
-    spec = single_lobe_principled(g, "GGX", (0.0, 0.0, 0.0, 1.0), 0.0, rough, specular, x["Normal"])
+    glossy = g.node("ShaderNodeBsdfGlossy", distribution="GGX")
+    g.feed(glossy.inputs["Roughness"], rough)
+    g.feed(glossy.inputs["Normal"], x["Normal"])
+    grey = g.node("ShaderNodeCombineRGB")
+    for k in "RGB":
+        g.links.new(albedo.outputs["G"], grey.inputs[k])
+    g.links.new(grey.outputs["Image"], glossy.inputs["Color"])
+    spec = glossy.outputs["BSDF"]
     dielectric = g.node("ShaderNodeAddShader")
     g.links.new(diffuse.outputs["BSDF"], dielectric.inputs[0])
     g.links.new(spec, dielectric.inputs[1])
