@@ -11,6 +11,7 @@
 #include <set>
 
 #include "bench/bench.h"
+#include "bench/cycles_compare.h"
 #include "bench/extrapolate.h"
 #include "bench/report.h"
 #include "bench/runner.h"
@@ -412,6 +413,15 @@ TEST(BenchReport, NothingMeasuredNamesTheFirstFailure) {
   cast.status = "measured";
   r.raycast = {cast};
   EXPECT_EQ(nothing_measured(r), "");
+}
+
+TEST(BenchCycles, SamplingSecondsLeaveOutTheSetUpButNeverReachZero) {
+  // 64 spp in 5 s beside a 1-spp render of 1.5 s: (5 - 1.5) x 64 / 63.
+  EXPECT_DOUBLE_EQ(cycles_sampling_seconds(5.0, 1.5, 64), 3.5 * 64.0 / 63.0);
+  // A few samples shorter than the noise of Blender's start: the whole render.
+  EXPECT_DOUBLE_EQ(cycles_sampling_seconds(1.2, 1.4, 4), 1.2);
+  EXPECT_DOUBLE_EQ(cycles_sampling_seconds(1.4, 1.4, 4), 1.4);
+  EXPECT_DOUBLE_EQ(cycles_sampling_seconds(2.0, 0.5, 1), 2.0);
 }
 
 }  // namespace

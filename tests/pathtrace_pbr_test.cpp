@@ -586,6 +586,29 @@ double total(const Image& img) {
   return t;
 }
 
+// A white mirror (metallic 1, roughness 0: F = 1) facing the camera head-on in a uniform
+// environment of radiance 1, its normal map tilting every normal by 60 degrees: the view's
+// mirror image about such a normal points 120 degrees from the view, into the surface, and
+// the path would end there (a black mirror). valid_reflection_normal turns the normal back
+// until the reflection clears the surface, so the mirror shows the environment: 1.
+TEST(PathtracePbr, SteepNormalMapsStillReflectAboveTheSurface) {
+  auto d = temp_dir("steepnormal");
+  write_env(d / "white.pfm", 16, 8, [](int, int) { return vec3(1.0f); });
+  // Tangent space (sin 60, 0, cos 60) = (0.866, 0, 0.5) as a texel: (m + 1) / 2 in 8 bits.
+  const std::uint8_t texel[4] = {238, 128, 191, 255};
+  ASSERT_TRUE(stbi_write_png((d / "tilt.png").c_str(), 1, 1, 4, texel, 4));
+  Scene s = scene_in(d, R"({
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 30},
+    "render": {"width": 32, "height": 32, "max_depth": 2},
+    "environment": {"file": "white.pfm"},
+    "materials": {"mirror": {"type": "pbr", "base_color": [1, 1, 1], "metallic": 1, "roughness": 0,
+                             "normal_texture": "tilt.png"}},
+    "objects": [{"type": "quad", "origin": [-2, -2, 0], "edge_u": [4, 0, 0], "edge_v": [0, 4, 0], "material": "mirror"}]})");
+  Image img = test::render(s, AccelKind::Octree, 4);
+  const test::Stats mirror = region_stats(img, 8, 8, 24, 24);
+  EXPECT_NEAR(mirror.mean, 1.0, 1e-3) << "the tilted mirror went dark";
+}
+
 TEST(PathtracePbr, ThinLensKeepsTheFocalPlaneSharpAndBlursTheRest) {
   Image pinhole = lens_view(2.0f, 0.0f, 2.0f), in_focus = lens_view(2.0f, 0.05f, 2.0f),
         out_of_focus = lens_view(2.0f, 0.05f, 1.0f);

@@ -156,5 +156,50 @@ TEST(PbrMaterial, ClearcoatTexturesScaleTheirFactors) {
   EXPECT_NEAR(s.at(m).params.clearcoat_roughness, 0.5f * 0.4f, 1e-5f);
 }
 
+// valid_reflection_normal against the condition it promises, on normals tilted every way
+// about random facets and views: unit, in the plane of ng and n, the view's mirror image at
+// a cosine of at least min(0.9 ng.v, 0.01) above the facet, turned no further than needed
+// (a little less turn breaks the condition), and n itself where that already holds.
+TEST(PbrMaterial, ValidReflectionNormalKeepsTheMirrorImageAboveTheSurface) {
+  glsl::SurfaceKernel k;
+  std::uint32_t state = 12345u;
+  const auto u = [&] {
+    state = state * 747796405u + 2891336453u;
+    return float(state >> 8) / 16777216.0f;
+  };
+  const auto unit = [&] {
+    vec3 p;
+    do p = vec3(2 * u() - 1, 2 * u() - 1, 2 * u() - 1);
+    while (glm::dot(p, p) > 1.0f || glm::dot(p, p) < 1e-4f);
+    return glm::normalize(p);
+  };
+  const auto reflected_cos = [](vec3 ng, vec3 v, vec3 n) { return glm::dot(ng, 2.0f * glm::dot(n, v) * n - v); };
+  int turned = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const vec3 ng = unit();
+    vec3 v = unit();
+    if (glm::dot(v, ng) < 0.0f) v = -v;
+    vec3 n = unit();
+    if (glm::dot(n, ng) < 0.05f) n = glm::normalize(n + (0.05f - glm::dot(n, ng)) * ng);
+    const float t = std::min(0.9f * glm::dot(ng, v), 0.01f);
+    const vec3 m = k.valid_reflection_normal(ng, v, n);
+    ASSERT_NEAR(glm::length(m), 1.0f, 1e-4f) << i;
+    ASSERT_GE(reflected_cos(ng, v, m), t - 2e-4f) << i;
+    if (reflected_cos(ng, v, n) >= t) {
+      ASSERT_EQ(m, n) << i;
+      continue;
+    }
+    ++turned;
+    const vec3 axis = glm::normalize(glm::cross(ng, n));
+    ASSERT_NEAR(glm::dot(m, axis), 0.0f, 1e-4f) << i;          // in the plane of ng and n
+    ASSERT_GE(glm::dot(m, ng), glm::dot(n, ng) - 1e-5f) << i;  // toward ng, not past it
+    const vec3 less = glm::normalize(m + 0.02f * (n - m));     // a little less turn
+    if (glm::length(n - m) > 1e-3f) {
+      ASSERT_LT(reflected_cos(ng, v, less), t + 1e-3f) << i;
+    }
+  }
+  EXPECT_GT(turned, 2000);  // the case it is for is common among random tilts
+}
+
 }  // namespace
 }  // namespace ot

@@ -108,8 +108,7 @@ CyclesScene compare_scene(Session& s, const std::string& name) {
     const Rendered o = render_octrace(s, scene, spp, seed);
     out.runs.push_back(measure("octrace", spp, o, o.seconds, ref));
     const Rendered c = run_cycles(s, scene, spp, seed);
-    const double net = spp > 1 ? std::max(0.0, c.seconds - cycles_one) * spp / (spp - 1.0) : c.seconds;
-    out.runs.push_back(measure("cycles", spp, c, net, ref));
+    out.runs.push_back(measure("cycles", spp, c, cycles_sampling_seconds(c.seconds, cycles_one, spp), ref));
   }
   return out;
 }
@@ -130,6 +129,12 @@ const CyclesRun* find_run(const CyclesScene& s, const std::string& renderer, int
 }
 
 }  // namespace
+
+double cycles_sampling_seconds(double render_s, double one_spp_s, int spp) {
+  if (spp <= 1) return render_s;
+  const double net = (render_s - one_spp_s) * spp / (spp - 1.0);
+  return net > 0.0 ? net : render_s;
+}
 
 CyclesResults run_cycles_compare(const CyclesOptions& o, const std::atomic<bool>& stop,
                                  const std::function<void(const std::string&)>& progress) {

@@ -54,6 +54,12 @@ struct CyclesResults {
   std::vector<CyclesScene> scenes;
 };
 
+// Cycles' sampling seconds of an spp-sample render that took render_s, set-up included,
+// from one_spp_s, a 1-spp render's: (render_s - one_spp_s) x spp / (spp - 1). Where the
+// difference is not positive (a render of a few samples on a loaded machine, shorter than
+// the noise of Blender's start), the whole render_s: an upper bound, never 0.
+double cycles_sampling_seconds(double render_s, double one_spp_s, int spp);
+
 // Throws ot::Error when Blender cannot be run at all; a scene that fails is recorded.
 CyclesResults run_cycles_compare(const CyclesOptions& options, const std::atomic<bool>& stop,
                                  const std::function<void(const std::string&)>& progress);

@@ -81,22 +81,30 @@ struct Cone {
 
 #ifdef OT_PBR
 // Transmitting materials see the outward normal (pbr.glsl then knows inside from
-// outside); opaque ones the normal on the side the ray came from (two-sided surfaces).
-PbrSurface pbr_at(Hit hit, Surface s, float cone_width, float cos_hit) {
+// outside); opaque ones the normal on the side the ray came from (two-sided surfaces),
+// their normal-mapped normals turned as far as keeps the mirror image of wo above the
+// surface (valid_reflection_normal).
+PbrSurface pbr_at(Hit hit, Surface s, float cone_width, vec3 wo) {
   HitAttributes a = hit_attributes(hit, s.n_out);
   PbrMaterial pm = pbr_materials[s.material];
   vec3 n = pm.transmission > 0.0f && !s.front ? -s.ns : s.ns;
-  return pbr_surface(pm, a.uv, a.color, n, a.tangent, cone_lod(cone_width, cos_hit, a.uv_density));
+  PbrSurface ps = pbr_surface(pm, a.uv, a.color, n, a.tangent, cone_lod(cone_width, dot(s.ng, -wo), a.uv_density));
+  if (pm.transmission <= 0.0f) {
+    if (pm.normal_texture.texture != OT_NO_TEXTURE) ps.normal = valid_reflection_normal(s.ng, wo, ps.normal);
+    if (pm.clearcoat_normal_texture.texture != OT_NO_TEXTURE)
+      ps.params.clearcoat_normal = valid_reflection_normal(s.ng, wo, ps.params.clearcoat_normal);
+  }
+  return ps;
 }
 #endif
 
-Shade shade_at(Hit hit, Surface s, Cone cone, float cos_hit) {
+Shade shade_at(Hit hit, Surface s, Cone cone, vec3 wo) {
   Shade sh;
   sh.m = materials[s.material];
   sh.emission = sh.m.emission;
 #ifdef OT_PBR
   if (sh.m.type == OT_MAT_PBR) {
-    sh.pbr = pbr_at(hit, s, cone.width, cos_hit);
+    sh.pbr = pbr_at(hit, s, cone.width, wo);
     sh.emission = sh.pbr.emission;
   }
 #endif
@@ -320,7 +328,7 @@ vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOU
 #ifdef OT_PBR
     cone.width += cone.spread * hit.t;
 #endif
-    Shade sh = shade_at(hit, s, cone, dot(s.ng, d));
+    Shade sh = shade_at(hit, s, cone, -d);
     if (s.front && luminance(sh.emission) > 0.0f) {
       float weight = 1.0f;
       if (!prev_specular)

@@ -30,6 +30,28 @@ vec3 normal_from_map(vec3 n, vec4 tangent, vec3 texel, float scale) {
   return l > 1e-8f ? mapped / l : n;
 }
 
+// A mapped normal n turned toward the geometric normal ng (unit, on the side of the unit
+// view direction v) just enough that v's mirror image about it leaves the surface at a
+// cosine of at least t = min(0.9 ng.v, 0.01) (no steeper than v itself comes in). A normal
+// map can tilt n so far that a smooth lobe would reflect v into the surface, where the path
+// ends: black spots. n unchanged where its reflection already clears the surface. In the
+// plane of ng and n, with a the angle from ng, the reflection's cosine is
+// cos(2a) ng.v + sin(2a) x.v (x the unit part of n across ng), solved for it = t.
+vec3 valid_reflection_normal(vec3 ng, vec3 v, vec3 n) {
+  float cos_v = dot(ng, v);
+  float t = min(0.9f * cos_v, 0.01f);
+  if (cos_v <= 0.0f || dot(ng, 2.0f * dot(n, v) * n - v) >= t) return n;
+  vec3 x = n - dot(n, ng) * ng;
+  float len = length(x);
+  if (len < 1e-7f) return ng;
+  x = x / len;
+  float xv = dot(x, v);
+  float r = sqrt(cos_v * cos_v + xv * xv);
+  float a = 0.5f * (atan(xv, cos_v) + acos(clamp(t / r, -1.0f, 1.0f)));
+  a = clamp(a, 0.0f, acos(clamp(dot(n, ng), -1.0f, 1.0f)));
+  return cos(a) * ng + sin(a) * x;
+}
+
 vec2 pbr_texcoord(TextureRef ref, vec4 uv) { return ref.texcoord == 1u ? vec2(uv.z, uv.w) : vec2(uv.x, uv.y); }
 
 // lod is texture-independent (log2 of the footprint's width in uv units, as ray cones
