@@ -121,6 +121,21 @@ vec3 ggx_multiple_scattering(vec3 f0, float cos_o, float cos_i, float alpha) {
   return f_ms * (e * OT_INV_PI * cos_i / (1.0f - e_avg));
 }
 
+// What the base's specular layer reflects of the light from a direction at cosine c to the
+// normal: from outside, the directional albedo of its GGX lobe with Schlick's F on the half
+// vector (ggx_schlick_albedo); from inside (eta < 1, transmission), Schlick's F of the
+// transmitted cosine, which knows total internal reflection. pbr_specular_average is its
+// cosine-weighted mean over directions.
+float pbr_specular_albedo(PbrFrame fr, float c, float alpha) {
+  if (fr.eta < 1.0f) return fresnel_schlick_dielectric(c, fr.eta);
+  return ggx_schlick_albedo(f0_from_ior(fr.eta), c, alpha);
+}
+
+float pbr_specular_average(PbrFrame fr, float alpha) {
+  float f0 = f0_from_ior(fr.eta);
+  return fr.eta < 1.0f ? f0 + (1.0f - f0) / 21.0f : ggx_schlick_average(f0, alpha);
+}
+
 // Selection probabilities of the lobes (specular reflection, diffuse, transmission, coat),
 // summing to 1, from wo alone. The floors keep every lobe that can contribute selectable.
 vec4 pbr_lobe_probabilities(PbrParams m, PbrFrame fr, vec3 wo) {
@@ -129,7 +144,7 @@ vec4 pbr_lobe_probabilities(PbrParams m, PbrFrame fr, vec3 wo) {
   float coat = fr.coat ? m.clearcoat * fresnel_schlick(0.04f, dot(fr.nc, wo)) : 0.0f;
   float rest = 1.0f - coat;
   float alpha = pbr_alpha(m.roughness);
-  float es = fr.eta < 1.0f ? fd : ggx_schlick_albedo(f0_from_ior(fr.eta), fr.cos_o, alpha);
+  float es = pbr_specular_albedo(fr, fr.cos_o, alpha);
   float body = (1.0f - m.metallic) * max(1.0f - es, 0.05f) * luminance(m.base_color);
   float ms = alpha >= OT_GGX_DELTA_ALPHA ? m.metallic * (1.0f - ggx_energy_albedo(fr.cos_o, alpha)) : 0.0f;
   vec4 w = vec4(rest * (m.metallic * fm + (1.0f - m.metallic) * fd),
@@ -199,23 +214,16 @@ float pbr_coat_attenuation(PbrParams m, PbrFrame fr, float cos_oh) {
 }
 
 // The share of the Lambertian base under the specular layer: (1 - E_s(cos_o)) (1 - E_s(cos_i)),
-// E_s the directional albedo of the specular lobe (ggx_schlick_albedo), normalised by
-// 1 - E_s_avg, so that the base reflects exactly 1 - E_s(cos_o) of what arrives from wo,
-// symmetrically in wo and wi: a white dielectric reflects all it receives at every roughness.
-// Appendix B's (1 - F(wo.h)) instead creates energy at grazing angles (a white dielectric
-// would reflect up to 1.8 times what it receives); 1 - F(cos) in place of 1 - E_s(cos)
-// loses it on rough surfaces, whose specular lobe reflects far less than F(cos) at grazing
-// angles (roughness 1 at cos_o 0.1: F 0.61, E_s 0.04). From inside (eta < 1, transmission)
-// the weight stays on Schlick's F of the transmitted cosine, which knows total internal reflection.
+// E_s what the specular layer reflects (pbr_specular_albedo), normalised by 1 - E_s_avg, so
+// that the base reflects exactly 1 - E_s(cos_o) of what arrives from wo, symmetrically in wo
+// and wi: a white dielectric reflects all it receives at every roughness. Appendix B's
+// (1 - F(wo.h)) instead creates energy at grazing angles (a white dielectric would reflect
+// up to 1.8 times what it receives); 1 - F(cos) in place of 1 - E_s(cos) loses it on rough
+// surfaces, whose specular lobe reflects far less than F(cos) at grazing angles (roughness 1
+// at cos_o 0.1: F 0.61, E_s 0.04).
 float pbr_diffuse_weight(PbrFrame fr, float cos_i, float alpha) {
-  float f0 = f0_from_ior(fr.eta);
-  if (fr.eta < 1.0f) {
-    float f_avg = f0 + (1.0f - f0) / 21.0f;
-    return (1.0f - fresnel_schlick_dielectric(fr.cos_o, fr.eta)) *
-           (1.0f - fresnel_schlick_dielectric(cos_i, fr.eta)) / (1.0f - f_avg);
-  }
-  return (1.0f - ggx_schlick_albedo(f0, fr.cos_o, alpha)) * (1.0f - ggx_schlick_albedo(f0, cos_i, alpha)) /
-         (1.0f - ggx_schlick_average(f0, alpha));
+  return (1.0f - pbr_specular_albedo(fr, fr.cos_o, alpha)) * (1.0f - pbr_specular_albedo(fr, cos_i, alpha)) /
+         (1.0f - pbr_specular_average(fr, alpha));
 }
 
 // f cos_i of the non-delta lobes.

@@ -1,9 +1,10 @@
 // A glTF material at a surface point: PbrMaterial's factors (layout.h) times its textures
 // (texture.glsl; base colour and emission sRGB, metallic-roughness G roughness and B
-// metallic, clear coat R, clear-coat roughness G), times the vertex colour (COLOR_0), tangent-space normal maps with the
-// bitangent sign in the tangent's w (glTF: b = cross(n, t.xyz) t.w; the map's green is +b),
-// and the alpha mode. The result feeds pbr.glsl. Shared by GLSL and the C++ tests (needs
-// sampling.glsl, pbr.glsl and texture.glsl first).
+// metallic, clear coat R, clear-coat roughness G), times the vertex colour (COLOR_0),
+// tangent-space normal maps with the bitangent sign in the tangent's w (glTF:
+// b = cross(n, t.xyz) t.w; the map's green is +b), and the alpha mode. The result feeds
+// pbr.glsl. Shared by GLSL and the C++ tests (needs sampling.glsl, pbr.glsl and
+// texture.glsl first).
 // Parameters of pbr_surface: uv holds TEXCOORD_0 in xy and TEXCOORD_1 in zw (a TextureRef
 // picks one); n is the interpolated shading normal (unit, outward); vec3(tangent) the
 // interpolated tangent (need not be unit or orthogonal; vec3(0) gets a generated one) and
