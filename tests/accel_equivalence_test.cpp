@@ -126,6 +126,14 @@ TEST(AccelEquivalence, CornellSceneWithSpheres) {
   expect_equivalent(big_ball, octree, bvh, ray_set(big_ball, octree, 200000, 6));
 }
 
+// smallpt's box: six quads, two spheres, and a light sphere of radius 600 that the ceiling
+// cuts to a cap 0.27 deep, far larger than the box it lights.
+TEST(AccelEquivalence, SmallptScene) {
+  GpuScene gpu = build_gpu_scene(load_scene(std::string(OCTRACE_SCENE_DIR) + "/smallpt.json"));
+  ASSERT_EQ(gpu.spheres.size(), 3u);
+  expect_equivalent(gpu, 200000, 7);
+}
+
 TEST(AccelEquivalence, AfterMovingAnObject) {
   Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
   GpuScene gpu = build_gpu_scene(s);

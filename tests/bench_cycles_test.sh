@@ -24,6 +24,15 @@ err = {(r["renderer"], r["spp"]): r["rel_mse"] for r in s["runs"]}
 assert err[("octrace", 16)] < err[("octrace", 4)] and err[("cycles", 16)] < err[("cycles", 4)], err
 PY
 grep -q "| bunny |" "$T/cycles.md" || fail "cycles.md has no bunny row"
+# smallpt's scene: a light sphere of radius 600 poking 0.27 through the ceiling, which only
+# an exact sphere translates (a 256x128 UV sphere's facets made Cycles' image 16 % darker).
+"$OCTRACE" bench --cycles --scenes scenes/smallpt.json --size 64x48 --reference-spp 1024 --cycles-spp 4 \
+  --out "$T/smallpt" -q 2> "$T/err" || fail "bench --cycles on smallpt.json: $(tail -3 "$T/err")"
+python3 - "$T/smallpt/cycles.json" <<'PY' || fail "smallpt: the references disagree"
+import json, sys
+a = json.load(open(sys.argv[1]))["scenes"][0]["agreement"]
+assert a["median"] < 0.05 and abs(a["mean"]) < 0.02, a
+PY
 expect_error "--cycles-spp without --cycles" "--cycles-spp needs --cycles" "$OCTRACE" bench --cycles-spp 4,8 --out "$T/x"
 OCTRACE_BLENDER=/nonexistent/blender expect_error "no Blender" "cannot run Blender" "$OCTRACE" bench --cycles --quick --out "$T/y" -q
 if [ $failures -gt 0 ]; then

@@ -333,6 +333,28 @@ TEST(Render, KernelVariantsRenderTheSameImage) {
   EXPECT_FALSE(Renderer(test::gl().info(), spheres, RendererOptions{}).sphere_free());
 }
 
+// An octree of one leaf (smallpt's box: 15 primitives) is traced by brute force's kernels
+// when specialising, by the octree's walk when not; both test every primitive, so the
+// pictures are the same bit for bit. The bunny's octree keeps its walk.
+TEST(Render, OctreeOfOneLeafRunsTheBruteForceKernels) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/smallpt.json");
+  s.render.width = 32;
+  s.render.height = 24;
+  auto passes = [&](bool specialize, AccelKind traversal) {
+    RendererOptions options;
+    options.specialize = specialize;
+    Renderer r(test::gl().info(), s, options);
+    EXPECT_EQ(r.accel_stats().nodes, 1u);
+    EXPECT_EQ(r.traversal(), traversal) << specialize;
+    for (int i = 0; i < 2; ++i) r.render_pass();
+    return r.accumulation();
+  };
+  std::vector<vec4> brute = passes(true, AccelKind::None);
+  EXPECT_EQ(passes(false, AccelKind::Octree), brute);
+  Scene bunny = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  EXPECT_EQ(Renderer(test::gl().info(), bunny, RendererOptions{}).traversal(), AccelKind::Octree);
+}
+
 // Moving an object rebuilds the accelerator in place; the picture must be the one a fresh
 // renderer of the moved scene makes. With the floor 2,000 units down only the floor and
 // the ceiling span half the scene's box; with it 2,000 units back instead, only the back

@@ -297,7 +297,7 @@ TEST(SceneJson, FileErrors) {
 TEST(SceneJson, ShippedScenesLoad) {
   for (const char* model : {"deer/deer_1508.obj", "space/hubble_nasa_7672.obj"}) test::asset(model);
   for (const char* name : {"cornell-bunny.json", "cornell-deer.json", "cornell-hubble.json", "cornell-dragon.json",
-                           "cornell-empty.json"}) {
+                           "cornell-empty.json", "smallpt.json"}) {
     EXPECT_NO_THROW(load_scene(std::string(OCTRACE_SCENE_DIR) + "/" + name)) << name;
   }
 }

@@ -1,7 +1,8 @@
 # Renders an octrace scene file with Blender Cycles, set up to estimate what octrace does:
 # CPU, box pixel filter of 1 px, no clamping, no adaptive sampling, no denoising, caustics on,
 # every bounce limit = max_depth - 1 (see setup_render), emission from the front side only, the Standard view,
-# 32-bit float EXR out. Quads, spheres (as fine smooth meshes), OBJ/PLY meshes with the
+# 32-bit float EXR out. Quads, spheres (exact point-cloud spheres, which Cycles 3.4 does not
+# sample as lights; glass ones fine smooth meshes), OBJ/PLY meshes with the
 # scene's transform, diffuse (Lambert), mirror and smooth glass materials, a constant
 # background and a pinhole camera are translated; anything else is refused.
 #
@@ -191,11 +192,46 @@ def add_mesh_object(scene, name, verts, faces, material):
     return obj
 
 
-def add_sphere(scene, o, material):
-    bpy.ops.mesh.primitive_uv_sphere_add(segments=256, ring_count=128, radius=o["radius"], location=o["center"])
-    obj = bpy.context.active_object
-    bpy.ops.object.shade_smooth()
-    obj.data.materials.append(material)
+def sphere_node_group():
+    """Geometry nodes that turn an object's one vertex into a sphere of the object's radius."""
+    tree = bpy.data.node_groups.get("octrace.sphere")
+    if tree:
+        return tree
+    tree = bpy.data.node_groups.new("octrace.sphere", "GeometryNodeTree")
+    tree.inputs.new("NodeSocketGeometry", "Geometry")
+    tree.inputs.new("NodeSocketFloat", "Radius")
+    tree.inputs.new("NodeSocketMaterial", "Material")
+    tree.outputs.new("NodeSocketGeometry", "Geometry")
+    group_in, group_out = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+    points = tree.nodes.new("GeometryNodeMeshToPoints")
+    material = tree.nodes.new("GeometryNodeSetMaterial")
+    tree.links.new(group_in.outputs["Geometry"], points.inputs["Mesh"])
+    tree.links.new(group_in.outputs["Radius"], points.inputs["Radius"])
+    tree.links.new(points.outputs["Points"], material.inputs["Geometry"])
+    tree.links.new(group_in.outputs["Material"], material.inputs["Material"])
+    tree.links.new(material.outputs["Geometry"], group_out.inputs["Geometry"])
+    return tree
+
+
+def add_sphere(scene, name, o, material, glass):
+    """A sphere as an exact point-cloud sphere: a mesh's facets would move the rim of a large
+    sphere cut by a wall, such as smallpt's light, by more than its depth. Cycles culls a
+    point's back face, though, so a glass sphere, which rays cross, is a 256x128 smooth UV
+    sphere (its facets stray 0.007 % of its radius)."""
+    if glass:
+        bpy.ops.mesh.primitive_uv_sphere_add(segments=256, ring_count=128, radius=o["radius"], location=o["center"])
+        bpy.ops.object.shade_smooth()
+        bpy.context.active_object.data.materials.append(material)
+        return
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([Vector(o["center"])], [], [])
+    obj = bpy.data.objects.new(name, mesh)
+    scene.collection.objects.link(obj)
+    modifier = obj.modifiers.new("sphere", "NODES")
+    tree = sphere_node_group()
+    modifier.node_group = tree
+    modifier[tree.inputs["Radius"].identifier] = float(o["radius"])
+    modifier[tree.inputs["Material"].identifier] = material
 
 
 def import_file(path):
@@ -267,7 +303,8 @@ def build_scene(path, args):
             p0, u, v = Vector(o["origin"]), Vector(o["edge_u"]), Vector(o["edge_v"])
             add_mesh_object(scene, f"quad{i}", [p0, p0 + u, p0 + u + v, p0 + v], [(0, 1, 2, 3)], materials[o["material"]])
         elif kind == "sphere":
-            add_sphere(scene, o, materials[o["material"]])
+            glass = s.get("materials", {}).get(o["material"], {}).get("type") == "glass"
+            add_sphere(scene, f"sphere{i}", o, materials[o["material"]], glass)
         elif kind == "mesh":
             add_mesh_file(scene_dir, o, materials)
         else:

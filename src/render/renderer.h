@@ -116,6 +116,7 @@ public:
   const gpu::Buffer& accum_buffer() const { return accum_; }
   bool texel_fetch() const { return buffers_.texel_fetch(); }
   bool sphere_free() const { return buffers_.sphere_free(); }
+  AccelKind traversal() const { return buffers_.traversal(); }
 
 private:
   void update_params();

@@ -48,8 +48,13 @@ void SceneBuffers::upload_accel(const Accel& accel) {
   if (accel.kind != AccelKind::None && stack > words)
     throw Error(
         fmt::format("the accelerator's height {} exceeds the kernels' stack of {} words", accel.stats.height, words));
-  if (accel.kind != accel_ || stack != stack_ || accel.root_list != root_list_) programs_.clear();
-  accel_ = accel.kind;
+  // An octree whose root is a leaf tests every primitive, as brute force does: specialised
+  // kernels then run brute force's loop and leave out the walk, whose code alone slows
+  // llvmpipe (smallpt's 15 primitives path-trace in 0.74 of the time).
+  const bool one_leaf = allow_specialize_ && accel.kind == AccelKind::Octree && accel.octree_nodes.size() == 1;
+  const AccelKind traversal = one_leaf ? AccelKind::None : accel.kind;
+  if (traversal != traversal_ || stack != stack_ || accel.root_list != root_list_) programs_.clear();
+  traversal_ = traversal;
   stack_ = stack;
   root_list_ = accel.root_list;
   make_texel_views();
@@ -150,7 +155,7 @@ const gpu::Program& SceneBuffers::program(const std::string& file) {
   if (alpha_) defines.emplace_back("OT_ALPHA", "1");
   if (environment_) defines.emplace_back("OT_ENVIRONMENT", "1");
   if (sampler_ == SamplerKind::Independent) defines.emplace_back("OT_SAMPLER_INDEPENDENT", "1");
-  if (accel_ == AccelKind::Octree) {
+  if (traversal_ == AccelKind::Octree) {
     defines.emplace_back("OT_ACCEL_OCTREE", "1");
     defines.emplace_back("OT_OCTREE_STACK", std::to_string(stack_));
     // The root list's ids as constants: its tests then read the same triangles at
@@ -158,7 +163,7 @@ const gpu::Program& SceneBuffers::program(const std::string& file) {
     // faster than with the ids read from the parameter block).
     if (allow_specialize_ && !root_list_.empty())
       defines.emplace_back("OT_ROOT_LIST", fmt::format("{}u", fmt::join(root_list_, "u, ")));
-  } else if (accel_ == AccelKind::Bvh) {
+  } else if (traversal_ == AccelKind::Bvh) {
     defines.emplace_back("OT_ACCEL_BVH", "1");
     defines.emplace_back("OT_BVH_STACK", std::to_string(stack_));
   } else {

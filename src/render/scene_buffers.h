@@ -39,11 +39,12 @@ public:
   const gpu::Program& program(const std::string& file);
   void set_sampler(SamplerKind kind);  // the path tracer's sampler (recompiles on a change)
 
-  std::uint64_t bytes() const;                       // every buffer uploaded
-  bool texel_fetch() const { return texel_fetch_; }  // the kernels read by texel fetches
-  bool sphere_free() const { return sphere_free_; }  // the kernels hold no sphere code
-  bool pbr() const { return pbr_; }                  // the kernels hold the PBR code
-  bool environment() const { return environment_; }  // ... the environment light's
+  std::uint64_t bytes() const;                        // every buffer uploaded
+  bool texel_fetch() const { return texel_fetch_; }   // the kernels read by texel fetches
+  bool sphere_free() const { return sphere_free_; }   // the kernels hold no sphere code
+  AccelKind traversal() const { return traversal_; }  // the kernels' walk (None: brute force)
+  bool pbr() const { return pbr_; }                   // the kernels hold the PBR code
+  bool environment() const { return environment_; }   // ... the environment light's
   const gpu::GlInfo& gl() const { return gl_; }
 
 private:
@@ -59,7 +60,7 @@ private:
   gpu::Buffer pbr_materials_, attributes_, texels_, texture_descs_, ggx_energy_, environment_map_;
   bool pbr_ = false, alpha_ = false, environment_ = false;
   gpu::TexelView triangle_texels_, index_texels_, node_texels_;
-  AccelKind accel_ = AccelKind::None;
+  AccelKind traversal_ = AccelKind::None;  // the kernels' walk: the accelerator's, or None for an octree of one leaf
   SamplerKind sampler_ = SamplerKind::Sobol;
   std::uint32_t stack_ = 2;
   std::vector<std::uint32_t> root_list_;
