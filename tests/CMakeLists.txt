@@ -191,6 +191,12 @@ if(NOT OCTRACE_SANITIZE)
              COMMAND ${CMAKE_COMMAND} -E env OCTRACE=$<TARGET_FILE:octrace> ROOT=${PROJECT_SOURCE_DIR}
                      bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_cycles_test.sh)
     set_tests_properties(bench.cycles_quick PROPERTIES LABELS gpu TIMEOUT 600)
+    # The translation keeps a mesh file's vertex normals (run inside Blender).
+    add_test(NAME bench.cycles_normals
+             COMMAND ${BLENDER} -b --factory-startup --python-exit-code 1 -P
+                     ${CMAKE_CURRENT_SOURCE_DIR}/cycles_scene_normals_test.py -- ${PROJECT_SOURCE_DIR})
+    set_tests_properties(bench.cycles_normals PROPERTIES LABELS cpu TIMEOUT 120 PASS_REGULAR_EXPRESSION
+                                                         "cycles_scene normals: passed")
   else()
     message(WARNING "blender not found: the test of octrace bench --cycles is disabled")
   endif()

@@ -263,6 +263,25 @@ def file_material(slot_material):
     return make_material(slot_material.name + ".octrace", {"albedo": kd, "emission": [strength * e for e in ke]})
 
 
+def shade_as_octrace(mesh):
+    """Vertex normals from the file shade smoothly, as in octrace; without them, flat.
+    Blender keeps custom normals relative to each corner's smooth fan, and the importer
+    makes faces without smoothing groups flat, so the normals are read out before the
+    faces turn smooth and set again after: left as they were, they would be read in the
+    new fans and bend by 30 degrees at the median (the deer's)."""
+    if not mesh.has_custom_normals:
+        for p in mesh.polygons:
+            p.use_smooth = False
+        return
+    mesh.use_auto_smooth = True
+    mesh.calc_normals_split()
+    normals = [tuple(loop.normal) for loop in mesh.loops]
+    mesh.auto_smooth_angle = math.pi
+    for p in mesh.polygons:
+        p.use_smooth = True
+    mesh.normals_split_custom_set(normals)
+
+
 def add_mesh_file(scene_dir, o, materials):
     m = transform_matrix(o.get("transform", {}))
     for obj in import_file(os.path.join(scene_dir, o["file"])):
@@ -274,12 +293,7 @@ def add_mesh_file(scene_dir, o, materials):
         else:
             for i, slot in enumerate(mesh.materials):
                 mesh.materials[i] = file_material(slot) if slot else make_material("default", {})
-        # Vertex normals from the file shade smoothly, as in octrace; without them, flat.
-        smooth = mesh.has_custom_normals
-        mesh.use_auto_smooth = smooth
-        mesh.auto_smooth_angle = math.pi
-        for p in mesh.polygons:
-            p.use_smooth = smooth
+        shade_as_octrace(mesh)
 
 
 def build_scene(path, args):
