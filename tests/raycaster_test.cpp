@@ -67,7 +67,9 @@ TEST(Raycast, GpuBruteForceSeesPrimitivesPastLoopLimits) {
 
 // Where the driver does cut loops short (llvmpipe: 65535 iterations per invocation), the
 // kernel says so and the caller refuses the answer. 70,000 copies of one triangle make an
-// octree leaf that no split can shrink, and so a leaf loop longer than that budget.
+// octree leaf that no split can shrink, and so a leaf loop longer than that budget (with
+// the generic kernels: specialised ones trace an octree of one leaf by brute force's
+// loop, unrolled for so many primitives, which the driver does not cut).
 TEST(Raycast, LoopsCutShortByTheDriverAreReported) {
   auto mesh = std::make_shared<Mesh>();
   mesh->positions = {vec3(0, 0, 0), vec3(1, 0, 0), vec3(0, 1, 0)};
@@ -76,7 +78,7 @@ TEST(Raycast, LoopsCutShortByTheDriverAreReported) {
   Accel octree = build_octree(gpu, {16, 12, 0, 0});  // all in the tree, none in the root list
   ASSERT_EQ(octree.stats.max_leaf, 70000u);
   std::vector<gpu::RayQuery> rays(64, gpu::RayQuery{vec3(0.2f, 0.2f, 1.0f), 0.0f, vec3(0, 0, -1), kInf});
-  RayCaster caster(test::gl().info(), gpu, octree);
+  RayCaster caster(test::gl().info(), gpu, octree, true, false);
   RaycastResult r = caster.cast(rays, false, 1, true);
   if (test::gl().info().renderer.find("llvmpipe") != std::string::npos) {
     EXPECT_EQ(r.truncated, rays.size());
@@ -85,6 +87,9 @@ TEST(Raycast, LoopsCutShortByTheDriverAreReported) {
     EXPECT_EQ(r.truncated, 0u);
     EXPECT_EQ(r.hits[0].prim, 0u);
   }
+  RaycastResult brute = RayCaster(test::gl().info(), gpu, octree).cast(rays, false);
+  EXPECT_EQ(brute.truncated, 0u);
+  EXPECT_EQ(brute.hits[0].prim, 0u);
 }
 
 // Texel fetches and storage-buffer reads of the same data give the same answers, bit for
