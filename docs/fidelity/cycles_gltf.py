@@ -31,7 +31,8 @@
 # (textures, normal maps, KHR_texture_transform, KHR_materials_*). Every Principled BSDF
 # gets --distribution (default MULTI_GGX: octrace's GGX compensates the energy lost to
 # multiple scattering, as Cycles' Multiscatter GGX does). Imported lights are removed.
-# Spheres are fine smooth UV spheres, as in cycles_scene.py. Anything else is refused.
+# Spheres are fine smooth 256x128 UV spheres (cycles_scene.py makes exact point-cloud spheres
+# of non-glass ones; these carry PBR materials, transmission included). Anything else is refused.
 # --expect-bounds fails the render unless the imported meshes' vertices span that box
 # (fidelity.py passes the box of the glTF accessors' bounds, in octrace's coordinates).
 # It prints one line "cycles_seconds: S", the render's wall time (scene set-up excluded).
