@@ -48,10 +48,12 @@ TEST(RenderJob, InterruptedThenResumedEqualsUninterrupted) {
   RenderJob part = small_job("part.pfm", 6);
   RenderReport first = run_render_job(part, stop, [&](int done, int, double, std::uint64_t) { stop = done >= 2; });
   EXPECT_TRUE(first.interrupted);
-  EXPECT_EQ(first.spp, 2);
+  // Passes grow (1, 2, ... samples: render_job.cpp), so the stop may come after 3.
+  EXPECT_GE(first.spp, 2);
+  EXPECT_LT(first.spp, 6);
   ASSERT_TRUE(std::filesystem::exists(temp("part.pfm")));  // the image so far
   Checkpoint partial = read_checkpoint(temp("part.pfm.ckpt"));
-  EXPECT_EQ(partial.spp, 2u);
+  EXPECT_EQ(partial.spp, static_cast<std::uint32_t>(first.spp));
 
   RenderJob resume = small_job("resumed.pfm", 6);
   resume.resume = temp("part.pfm.ckpt");

@@ -333,6 +333,39 @@ TEST(Render, KernelVariantsRenderTheSameImage) {
   EXPECT_FALSE(Renderer(test::gl().info(), spheres, RendererOptions{}).sphere_free());
 }
 
+// A pass of several samples per pixel regenerates paths (a lane whose path ends starts its
+// next sample) and adds the samples in sample order: the accumulation is the same bits
+// however the samples are split into passes. With adaptive sampling a pass holds one.
+TEST(Render, SamplesPerPassDoNotChangeTheImage) {
+  for (const char* name : {"cornell-bunny.json", "smallpt.json"}) {
+    Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/" + name);
+    s.render.width = 24;
+    s.render.height = 16;
+    auto accumulate = [&](const std::vector<int>& split) {
+      Renderer r(test::gl().info(), s, RendererOptions{});
+      for (int k : split) {
+        r.set_pass_samples(k);
+        EXPECT_EQ(r.pass_samples(), k);
+        r.render_pass();
+      }
+      EXPECT_EQ(r.samples(), 12);
+      EXPECT_EQ(r.counters().bad_samples, 0u);
+      return r.accumulation();
+    };
+    std::vector<vec4> one = accumulate(std::vector<int>(12, 1));
+    EXPECT_EQ(accumulate({12}), one) << name;
+    EXPECT_EQ(accumulate({5, 7}), one) << name;
+    EXPECT_EQ(one[0].w, 12.0f);
+  }
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  Renderer adaptive(test::gl().info(), s, RendererOptions{});
+  AdaptiveSampling a;
+  a.threshold = 0.01f;
+  adaptive.set_adaptive(a);
+  adaptive.set_pass_samples(8);
+  EXPECT_EQ(adaptive.pass_samples(), 1);
+}
+
 // An octree of one leaf (smallpt's box: 15 primitives) is traced by brute force's kernels
 // when specialising, by the octree's walk when not; both test every primitive, so the
 // pictures are the same bit for bit. The bunny's octree keeps its walk.

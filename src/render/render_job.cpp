@@ -247,12 +247,29 @@ RenderReport setup_report(const Renderer& renderer, const Scene& scene, const gp
   return report;
 }
 
+// The samples per pixel of the next pass after one of `samples` took `seconds`: as many as
+// take about a second, at most twice as many as before and at most 16, so that lanes
+// stay busy (Renderer::set_pass_samples) while progress and Ctrl-C still answer within a
+// pass. The image does not depend on the split.
+int next_pass_samples(int samples, double seconds) {
+  constexpr double kPassSeconds = 1.0;
+  constexpr int kMostPassSamples = 16;
+  const int twice = std::min(2 * samples, kMostPassSamples);
+  if (!(seconds > 0.0)) return twice;
+  return std::clamp(static_cast<int>(samples * kPassSeconds / seconds), 1, twice);
+}
+
 // Passes until the samples are done, every pixel has stopped, or `stop`.
 void render_passes(Renderer& renderer, const Scene& scene, const RenderJob& job, const std::atomic<bool>& stop,
                    const ProgressFn& progress, double resumed_seconds, RenderReport& report) {
   const auto start = Clock::now();
+  int pass_samples = 1;
   while (renderer.samples() < scene.render.spp && !renderer.all_converged() && !stop.load()) {
+    renderer.set_pass_samples(std::min(pass_samples, scene.render.spp - renderer.samples()));
+    const auto pass_start = Clock::now();
     renderer.render_pass();
+    glFinish();
+    pass_samples = next_pass_samples(renderer.pass_samples(), seconds_since(pass_start));
     if (progress)
       progress(renderer.samples(), scene.render.spp, resumed_seconds + seconds_since(start),
                renderer.counters().rays_hit);

@@ -168,6 +168,7 @@ const gpu::Program& Renderer::bind_kernel() {
   ids_.bind(OT_BINDING_IDS);
   glUniform1ui(program.uniform("u_sample_index"),
                static_cast<GLuint>(first_sample_ + static_cast<std::uint32_t>(samples_)));
+  glUniform1ui(program.uniform("u_sample_count"), static_cast<GLuint>(pass_samples()));
   glUniform1ui(program.uniform("u_adaptive"), adaptive_mode());
   glUniform1ui(program.uniform("u_list_count"), static_cast<GLuint>(active_));
   return program;
@@ -212,7 +213,8 @@ std::uint64_t Renderer::tile_pixel_count(int i) const {
 
 bool Renderer::render_tiles(int max_tiles) {
   const gpu::Program& program = bind_kernel();
-  const std::uint64_t rays_per_pixel = 2ull * static_cast<std::uint64_t>(max_depth_) + 2ull;
+  const std::uint64_t rays_per_pixel =
+      (2ull * static_cast<std::uint64_t>(max_depth_) + 2ull) * static_cast<std::uint64_t>(pass_samples());
   const bool list = adaptive_mode() == OT_ADAPTIVE_LIST;
   const int chunk = options_.tile * options_.tile;
   for (int n = 0; n < max_tiles && next_tile_ < tiles_per_pass(); ++n, ++next_tile_) {
@@ -237,10 +239,18 @@ bool Renderer::render_tiles(int max_tiles) {
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
   gpu::check_gl("path tracing");
   next_tile_ = 0;
-  ++samples_;
+  samples_ += pass_samples();
+  pass_samples_ = requested_pass_samples_;
   if (adaptive_.test_after(samples_)) run_adaptive(true);
   return true;
 }
+
+void Renderer::set_pass_samples(int samples) {
+  requested_pass_samples_ = std::max(samples, 1);
+  if (next_tile_ == 0) pass_samples_ = requested_pass_samples_;
+}
+
+int Renderer::pass_samples() const { return adaptive_.on() ? 1 : pass_samples_; }
 
 void check_loops_finished(std::uint64_t truncated, const gpu::GlInfo& gl, const char* what) {
   if (truncated == 0) return;

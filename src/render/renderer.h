@@ -1,5 +1,5 @@
-// Renderer: progressive path tracing of a Scene on the GPU. Each pass adds one sample per
-// pixel, dispatched tile by tile so that no single dispatch runs long; the accumulation
+// Renderer: progressive path tracing of a Scene on the GPU. Each pass adds pass_samples()
+// samples per pixel (1 unless set), dispatched tile by tile so that no single dispatch runs long; the accumulation
 // buffer holds per pixel the sum of samples and their count. Counters of rays traced and
 // rays that hit are summed on the GPU and read back before they could overflow. With
 // adaptive sampling (render/adaptive.h) the buffer also sums each pixel's even samples,
@@ -72,6 +72,12 @@ public:
   void reset();    // forget every sample
   void prepare();  // compiles the kernel now rather than at the first pass
   void render_pass();
+  // Samples per pixel of each pass from the next one on (at least 1; always 1 with adaptive
+  // sampling, which tests between samples). The kernel adds them to the pixel in sample
+  // order, so the image is the same bits for any split of the samples into passes; more
+  // per pass keep SIMD lanes busier (path regeneration) but make a pass last longer.
+  void set_pass_samples(int samples);
+  int pass_samples() const;
   // Renders up to max_tiles tiles of the current pass; true when that finished the pass.
   // Once adaptive.comp has listed the active pixels, a tile is a chunk of tile x tile of them.
   bool render_tiles(int max_tiles);
@@ -139,6 +145,7 @@ private:
   std::uint32_t seed_ = 0;
   std::uint32_t first_sample_ = 0;
   int samples_ = 0;
+  int pass_samples_ = 1, requested_pass_samples_ = 1;  // samples per pixel of this pass, of the next
   int next_tile_ = 0;
   std::uint64_t pending_bound_ = 0;  // most rays the GPU counters may hold now
   RenderCounters totals_;

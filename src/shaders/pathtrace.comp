@@ -42,7 +42,10 @@ layout(std430, binding = OT_BINDING_ACCUM) buffer AccumBuffer { vec4 accum[]; };
 layout(std430, binding = OT_BINDING_IDS) buffer IdBuffer { uint ids[]; };
 
 uniform uvec2 u_tile_origin;
+// Each invocation traces samples u_sample_index .. u_sample_index + u_sample_count - 1 of
+// its pixel, adding each to the pixel in that order (the same sums for any count).
 uniform uint u_sample_index;
+uniform uint u_sample_count;
 // Adaptive sampling (OT_ADAPTIVE_*; the buffers' layout is in adaptive.comp): in list
 // mode, this dispatch traces list entries u_list_offset onwards, of u_list_count.
 uniform uint u_adaptive;
@@ -301,65 +304,96 @@ void camera_ray(uvec2 pixel, OT_INOUT(Sampler) smp, OT_OUT(vec3) o, OT_OUT(vec3)
   if (params.aperture_radius > 0.0f) camera_thin_lens(o, d, sampler_2d(smp, OT_DIM_LENS));
 }
 
-// first_object: the object the camera ray hit, or OT_NO_OBJECT (for picking highlights).
-vec3 trace_path(uvec2 pixel, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOUT(uint) hits, OT_OUT(uint) first_object) {
+// A path in flight: the ray to trace next and what the path carries.
+struct Path {
   vec3 o;
   vec3 d;
-  camera_ray(pixel, smp, o, d);
-  vec3 radiance = vec3(0.0f);
-  vec3 beta = vec3(1.0f);
-  float prev_pdf = 0.0f;
-  bool prev_specular = true;
-  vec3 prev_p = o;
-  Cone cone = Cone(0.0f, OT_CAMERA_CONE_SPREAD);
-  bool finished = false;
-  first_object = OT_NO_OBJECT;
-  for (uint depth = 0u; !finished; ++depth) {
-    finished = true;  // every path of this body that does not `continue` ends the path
-    Hit hit = trace_surface(o, d, smp, depth, rays);
-    rays += 1u;
-    if (hit.prim == OT_NO_PRIM) {
-      radiance += beta * escaped(d, depth, prev_specular, prev_pdf);
-      break;
-    }
-    hits += 1u;
-    Surface s = surface_at(hit, o, d);
-    if (depth == 0u) first_object = s.object;
-#ifdef OT_PBR
-    cone.width += cone.spread * hit.t;
-#endif
-    Shade sh = shade_at(hit, s, cone, -d);
-    if (s.front && luminance(sh.emission) > 0.0f) {
-      float weight = 1.0f;
-      if (!prev_specular)
-        weight = power_heuristic(prev_pdf, emitter_selection() * light_pdf(hit.prim, prev_p, s.p, s.n_out));
-      radiance += beta * sh.emission * weight;
-    }
-    if (depth >= params.max_depth) break;
-    vec3 wo = -d;
-    if (has_smooth_bsdf(sh)) radiance += beta * direct_light(s, sh, wo, smp, depth, rays, hits);
-    BsdfSample bs = sample_material(sh, s, wo, smp, depth);
-    float side = dot(bs.wi, s.ng);
-    if (bs.pdf <= 0.0f || !continues(sh, side)) break;
-    beta *= bs.weight;
-    prev_pdf = bs.pdf;
-    prev_specular = bs.specular;
-    prev_p = s.p;
-#ifdef OT_PBR
-    // A scattering lobe widens the cone; a delta one keeps it (flat-mirror approximation).
-    if (!bs.specular) cone.spread += sh.m.type == OT_MAT_DIFFUSE ? 1.0f : 0.25f;
-#endif
-    o = offset_ray_origin(s.p, side > 0.0f ? s.ng : -s.ng);
-    d = bs.wi;
-    float q = max(beta.x, max(beta.y, beta.z)) / OT_RR_THROUGHPUT;
-    if (q < 1.0f) {
-      if (sampler_1d(smp, bounce_dim(depth, OT_DIM_RR)) >= q) break;
-      beta /= q;
-    }
-    finished = false;
+  vec3 radiance;
+  vec3 beta;
+  float prev_pdf;
+  bool prev_specular;
+  vec3 prev_p;
+  Cone cone;
+  uint depth;
+};
+
+Path path_start(uvec2 pixel, OT_INOUT(Sampler) smp) {
+  Path path;
+  camera_ray(pixel, smp, path.o, path.d);
+  path.radiance = vec3(0.0f);
+  path.beta = vec3(1.0f);
+  path.prev_pdf = 0.0f;
+  path.prev_specular = true;
+  path.prev_p = path.o;
+  path.cone = Cone(0.0f, OT_CAMERA_CONE_SPREAD);
+  path.depth = 0u;
+  return path;
+}
+
+// One bounce of a path: traces its ray, adds what it finds, and samples the next ray.
+// Returns whether the path has ended. first_object: the object the camera ray hit, or
+// OT_NO_OBJECT (for picking highlights), set at depth 0.
+bool path_step(OT_INOUT(Path) path, OT_INOUT(Sampler) smp, OT_INOUT(uint) rays, OT_INOUT(uint) hits,
+               OT_INOUT(uint) first_object) {
+  uint depth = path.depth;
+  vec3 d = path.d;
+  Hit hit = trace_surface(path.o, d, smp, depth, rays);
+  rays += 1u;
+  if (hit.prim == OT_NO_PRIM) {
+    path.radiance += path.beta * escaped(d, depth, path.prev_specular, path.prev_pdf);
+    return true;
   }
-  if (!finished) ot_loop_truncated = 1u;
-  return radiance;
+  hits += 1u;
+  Surface s = surface_at(hit, path.o, d);
+  if (depth == 0u) first_object = s.object;
+#ifdef OT_PBR
+  path.cone.width += path.cone.spread * hit.t;
+#endif
+  Shade sh = shade_at(hit, s, path.cone, -d);
+  if (s.front && luminance(sh.emission) > 0.0f) {
+    float weight = 1.0f;
+    if (!path.prev_specular)
+      weight = power_heuristic(path.prev_pdf, emitter_selection() * light_pdf(hit.prim, path.prev_p, s.p, s.n_out));
+    path.radiance += path.beta * sh.emission * weight;
+  }
+  if (depth >= params.max_depth) return true;
+  vec3 wo = -d;
+  if (has_smooth_bsdf(sh)) path.radiance += path.beta * direct_light(s, sh, wo, smp, depth, rays, hits);
+  BsdfSample bs = sample_material(sh, s, wo, smp, depth);
+  float side = dot(bs.wi, s.ng);
+  if (bs.pdf <= 0.0f || !continues(sh, side)) return true;
+  path.beta *= bs.weight;
+  path.prev_pdf = bs.pdf;
+  path.prev_specular = bs.specular;
+  path.prev_p = s.p;
+#ifdef OT_PBR
+  // A scattering lobe widens the cone; a delta one keeps it (flat-mirror approximation).
+  if (!bs.specular) path.cone.spread += sh.m.type == OT_MAT_DIFFUSE ? 1.0f : 0.25f;
+#endif
+  path.o = offset_ray_origin(s.p, side > 0.0f ? s.ng : -s.ng);
+  path.d = bs.wi;
+  float q = max(path.beta.x, max(path.beta.y, path.beta.z)) / OT_RR_THROUGHPUT;
+  if (q < 1.0f) {
+    if (sampler_1d(smp, bounce_dim(depth, OT_DIM_RR)) >= q) return true;
+    path.beta /= q;
+  }
+  path.depth = depth + 1u;
+  return false;
+}
+
+// Adds a finished sample to its pixel: dropped (and counted) if the driver cut a loop of
+// it short or it is not finite. The even samples also go to the half buffer, from which
+// adaptive.comp estimates each pixel's error.
+void add_sample(uint index, uint pixels, uint sample_index, vec3 radiance) {
+  if (ot_loop_truncated != 0u) {
+    atomicAdd(group_counters[OT_COUNTER_TRUNCATED], 1u);
+  } else if (any(isnan(radiance)) || any(isinf(radiance))) {
+    atomicAdd(group_counters[OT_COUNTER_BAD_SAMPLES], 1u);
+  } else {
+    accum[index] += vec4(radiance, 1.0f);
+    if (u_adaptive != OT_ADAPTIVE_OFF && (sample_index & 1u) == 0u) accum[pixels + index] += vec4(radiance, 1.0f);
+  }
+  ot_loop_truncated = 0u;
 }
 
 void main() {
@@ -378,19 +412,27 @@ void main() {
   uint rays = 0u;
   uint hits = 0u;
   if (inside) {
+    // Path regeneration: a lane whose path ends starts its pixel's next sample at once,
+    // so that SIMD lanes in lock step do not wait for the longest path of their group.
+    uint first_object = OT_NO_OBJECT;  // what the first sample's camera ray hit
+    uint done = 0u;
     Sampler smp = sampler_start(params.seed, index, u_sample_index);
-    uint first_object;
-    vec3 radiance = trace_path(pixel, smp, rays, hits, first_object);
-    if ((params.flags & OT_FLAG_OBJECT_IDS) != 0u) ids[index] = first_object;
-    if (ot_loop_truncated != 0u) {
-      atomicAdd(group_counters[OT_COUNTER_TRUNCATED], 1u);
-    } else if (any(isnan(radiance)) || any(isinf(radiance))) {
-      atomicAdd(group_counters[OT_COUNTER_BAD_SAMPLES], 1u);
-    } else {
-      accum[index] += vec4(radiance, 1.0f);
-      // The even samples' sums, from which adaptive.comp estimates each pixel's error.
-      if (u_adaptive != OT_ADAPTIVE_OFF && (u_sample_index & 1u) == 0u) accum[pixels + index] += vec4(radiance, 1.0f);
+    Path path = path_start(pixel, smp);
+    uint most_steps = u_sample_count * (params.max_depth + 1u);
+    for (uint steps = 0u; done < u_sample_count && steps < most_steps; ++steps) {
+      uint object = first_object;
+      bool ended = path_step(path, smp, rays, hits, object);
+      if (done == 0u) first_object = object;
+      if (!ended) continue;
+      add_sample(index, pixels, u_sample_index + done, path.radiance);
+      ++done;
+      if (done < u_sample_count) {
+        smp = sampler_start(params.seed, index, u_sample_index + done);
+        path = path_start(pixel, smp);
+      }
     }
+    if (done < u_sample_count) atomicAdd(group_counters[OT_COUNTER_TRUNCATED], 1u);
+    if ((params.flags & OT_FLAG_OBJECT_IDS) != 0u) ids[index] = first_object;
   }
   atomicAdd(group_counters[OT_COUNTER_RAYS], rays);
   atomicAdd(group_counters[OT_COUNTER_RAYS_HIT], hits);
