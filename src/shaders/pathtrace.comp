@@ -412,23 +412,31 @@ void main() {
   uint rays = 0u;
   uint hits = 0u;
   if (inside) {
-    // Path regeneration: a lane whose path ends starts its pixel's next sample at once,
-    // so that SIMD lanes in lock step do not wait for the longest path of their group.
     uint first_object = OT_NO_OBJECT;  // what the first sample's camera ray hit
     uint done = 0u;
     Sampler smp = sampler_start(params.seed, index, u_sample_index);
     Path path = path_start(pixel, smp);
     uint most_steps = u_sample_count * (params.max_depth + 1u);
-    for (uint steps = 0u; done < u_sample_count && steps < most_steps; ++steps) {
-      uint object = first_object;
-      bool ended = path_step(path, smp, rays, hits, object);
-      if (done == 0u) first_object = object;
-      if (!ended) continue;
-      add_sample(index, pixels, u_sample_index + done, path.radiance);
-      ++done;
-      if (done < u_sample_count) {
-        smp = sampler_start(params.seed, index, u_sample_index + done);
-        path = path_start(pixel, smp);
+    if (u_sample_count == 1u) {
+      // One sample: the path alone, added once it has ended.
+      bool ended = false;
+      for (uint steps = 0u; !ended && steps < most_steps; ++steps) ended = path_step(path, smp, rays, hits, first_object);
+      if (ended) add_sample(index, pixels, u_sample_index, path.radiance);
+      done = ended ? 1u : 0u;
+    } else {
+      // Path regeneration: a lane whose path ends starts its pixel's next sample at once,
+      // so that SIMD lanes in lock step do not wait for the longest path of their group.
+      for (uint steps = 0u; done < u_sample_count && steps < most_steps; ++steps) {
+        uint object = first_object;
+        bool ended = path_step(path, smp, rays, hits, object);
+        if (done == 0u) first_object = object;
+        if (!ended) continue;
+        add_sample(index, pixels, u_sample_index + done, path.radiance);
+        ++done;
+        if (done < u_sample_count) {
+          smp = sampler_start(params.seed, index, u_sample_index + done);
+          path = path_start(pixel, smp);
+        }
       }
     }
     if (done < u_sample_count) atomicAdd(group_counters[OT_COUNTER_TRUNCATED], 1u);
