@@ -420,7 +420,8 @@ void main() {
     if (u_sample_count == 1u) {
       // One sample: the path alone, added once it has ended.
       bool ended = false;
-      for (uint steps = 0u; !ended && steps < most_steps; ++steps) ended = path_step(path, smp, rays, hits, first_object);
+      for (uint steps = 0u; !ended && steps < most_steps; ++steps)
+        ended = path_step(path, smp, rays, hits, first_object);
       if (ended) add_sample(index, pixels, u_sample_index, path.radiance);
       done = ended ? 1u : 0u;
     } else {
