@@ -39,6 +39,7 @@ add_executable(octrace_cpu_tests
   image_test.cpp
   checkpoint_test.cpp
   adaptive_test.cpp
+  group_order_test.cpp
   shader_source_test.cpp
   microfacet_test.cpp
   pbr_test.cpp

@@ -45,15 +45,26 @@ TEST(RenderJob, InterruptedThenResumedEqualsUninterrupted) {
   EXPECT_FALSE(whole.interrupted);
   EXPECT_EQ(whole.spp, 6);
 
+  // Passes grow (1, 2, ... samples: render_job.cpp) and go a tile at a time (6 here): a stop
+  // within the second pass takes it back, leaving the image of the first.
   RenderJob part = small_job("part.pfm", 6);
-  RenderReport first = run_render_job(part, stop, [&](int done, int, double, std::uint64_t) { stop = done >= 2; });
+  double stopped_at = 0.0;
+  RenderReport first = run_render_job(part, stop, [&](double done, int, double, std::uint64_t) {
+    if (done > 1.0 && !stop) stopped_at = done;
+    stop = done > 1.0;
+  });
   EXPECT_TRUE(first.interrupted);
-  // Passes grow (1, 2, ... samples: render_job.cpp), so the stop may come after 3.
-  EXPECT_GE(first.spp, 2);
-  EXPECT_LT(first.spp, 6);
+  EXPECT_GT(stopped_at, 1.0);
+  EXPECT_LT(stopped_at, 3.0);
+  EXPECT_EQ(first.spp, 1);
   ASSERT_TRUE(std::filesystem::exists(temp("part.pfm")));  // the image so far
   Checkpoint partial = read_checkpoint(temp("part.pfm.ckpt"));
-  EXPECT_EQ(partial.spp, static_cast<std::uint32_t>(first.spp));
+  EXPECT_EQ(partial.spp, 1u);
+  run_render_job(small_job("one.pfm", 1), never, nullptr);
+  Checkpoint one = read_checkpoint(temp("one.pfm.ckpt"));
+  EXPECT_EQ(partial.accum, one.accum);
+  EXPECT_EQ(partial.rays, one.rays);
+  EXPECT_EQ(read_pfm(temp("part.pfm")).pixels, read_pfm(temp("one.pfm")).pixels);
 
   RenderJob resume = small_job("resumed.pfm", 6);
   resume.resume = temp("part.pfm.ckpt");
@@ -135,7 +146,7 @@ TEST(RenderJob, AShardResumesBitForBitAndOnlyAsItself) {
   run_render_job(whole, never, nullptr);
   RenderJob part = whole;
   part.out = temp("shard-part.pfm");
-  run_render_job(part, stop, [&](int done, int, double, std::uint64_t) { stop = done >= 2; });
+  run_render_job(part, stop, [&](double done, int, double, std::uint64_t) { stop = done >= 2.0; });
   RenderJob resume = whole;
   resume.out = temp("shard-resumed.pfm");
   resume.resume = temp("shard-part.pfm.ckpt");

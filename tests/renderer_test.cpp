@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -364,6 +365,27 @@ TEST(Render, SamplesPerPassDoNotChangeTheImage) {
   adaptive.set_adaptive(a);
   adaptive.set_pass_samples(8);
   EXPECT_EQ(adaptive.pass_samples(), 1);
+}
+
+// Tiles of any edge cover every pixel once, their work groups in the shader's spread order
+// (render/group_order.h): the accumulation is the same bits with one dispatch of many rows
+// of work groups, with dispatches of three rows and with dispatches of one.
+TEST(Render, TileEdgesDoNotChangeTheImage) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  s.render.width = 61;
+  s.render.height = 45;
+  auto accumulate = [&](int tile) {
+    RendererOptions options;
+    options.tile = tile;
+    Renderer r(test::gl().info(), s, options);
+    r.set_pass_samples(2);
+    r.render_pass();
+    return r.accumulation();
+  };
+  const std::vector<vec4> whole = accumulate(256);
+  EXPECT_TRUE(std::all_of(whole.begin(), whole.end(), [](const vec4& p) { return p.w == 2.0f; }));
+  EXPECT_EQ(accumulate(24), whole);
+  EXPECT_EQ(accumulate(8), whole);
 }
 
 // An octree of one leaf (smallpt's box: 15 primitives) is traced by brute force's kernels

@@ -61,7 +61,8 @@ std::function<int()> add_render_command(CLI::App& c) {
                "Adaptive sampling's passes: list (the active pixels, compacted) or mask (tiles, idle lanes)")
       ->capture_default_str();
   c.add_option("--accel", f->accel, "Accelerator: none, octree or bvh")->capture_default_str();
-  c.add_option("--tile", f->job.tile, "Tile edge in pixels (one dispatch per tile)")
+  c.add_option("--tile", f->job.tile,
+               "Largest tile edge in pixels (one dispatch per tile; renders shrink tiles to about half a second)")
       ->check(CLI::Range(8, 16384))
       ->capture_default_str();
   add_tone_flags(c, f->tonemap, f->job.exposure, "PNG");
@@ -96,8 +97,9 @@ std::function<int()> add_render_command(CLI::App& c) {
     if (f->seed >= 0) job.seed = static_cast<std::uint32_t>(f->seed);
     const std::atomic<bool>& stop = install_stop_handlers();
     Progress progress("render", !f->quiet);
-    RenderReport report = run_render_job(
-        job, stop, [&](int done, int total, double s, std::uint64_t hits) { progress.update(done, total, s, hits); });
+    RenderReport report = run_render_job(job, stop, [&](double done, int total, double s, std::uint64_t hits) {
+      progress.update(done, total, s, hits);
+    });
     progress.finish();
     if (!report.wrote_outputs) {
       std::fprintf(stderr, "%s: interrupted before the first sample; nothing written\n", job.out.c_str());

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace ot::app {
@@ -28,7 +29,7 @@ Progress::Progress(std::string label, bool enabled)
       tty_(isatty(STDERR_FILENO) != 0),
       last_(std::chrono::steady_clock::now()) {}
 
-void Progress::update(int done, int total, double seconds, std::uint64_t rays_hit) {
+void Progress::update(double done, int total, double seconds, std::uint64_t rays_hit) {
   if (!enabled_) return;
   auto now = std::chrono::steady_clock::now();
   bool last = done >= total;
@@ -36,12 +37,12 @@ void Progress::update(int done, int total, double seconds, std::uint64_t rays_hi
   if (!last && since < (tty_ ? 0.1 : 5.0)) return;
   last_ = now;
   double rate = seconds > 0.0 ? static_cast<double>(rays_hit) / seconds : 0.0;
-  double left = done > 0 ? seconds * (total - done) / done : -1.0;
-  std::string stats = fmt::format("{}/{} spp  {}rays/s  {} elapsed  {} left", done, total, format_rate(rate),
-                                  format_duration(seconds), format_duration(left));
+  double left = done > 0.0 ? seconds * (total - done) / done : -1.0;
+  std::string stats = fmt::format("{}/{} spp  {}rays/s  {} elapsed  {} left", static_cast<long long>(done), total,
+                                  format_rate(rate), format_duration(seconds), format_duration(left));
   if (tty_) {
     const int width = 30;
-    int filled = total > 0 ? static_cast<int>(static_cast<long long>(width) * done / total) : 0;
+    int filled = total > 0 ? std::clamp(static_cast<int>(width * done / total), 0, width) : 0;
     std::fprintf(stderr, "\r%s [%s%s] %s\033[K", label_.c_str(), std::string(filled, '#').c_str(),
                  std::string(width - filled, '.').c_str(), stats.c_str());
     drawn_ = true;

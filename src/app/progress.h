@@ -10,7 +10,7 @@ namespace ot::app {
 class Progress {
 public:
   explicit Progress(std::string label, bool enabled = true);
-  void update(int done, int total, double seconds, std::uint64_t rays_hit);
+  void update(double done, int total, double seconds, std::uint64_t rays_hit);  // done: samples, a fraction in a pass
   void finish();
 
 private:

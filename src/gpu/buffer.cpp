@@ -14,7 +14,8 @@ std::string remedy(const std::string& name) {
   if (name == "octree-node") return "a coarser octree (a larger --octree-leaf or a smaller --octree-depth)";
   if (name == "BVH-node") return "a smaller scene or a larger --bvh-leaf";
   if (name == "ray" || name == "hit") return "fewer rays (raycast --count, or a smaller image)";
-  if (name == "accumulation" || name == "object-id" || name == "kept image") return "a smaller image";
+  if (name == "accumulation" || name == "pass-start" || name == "object-id" || name == "kept image")
+    return "a smaller image";
   return "a smaller scene";
 }
 
@@ -75,6 +76,11 @@ void Buffer::download(void* data, std::size_t bytes, std::size_t offset) const {
 void Buffer::clear() {
   const std::uint32_t zero = 0;
   glClearNamedBufferData(id_, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+}
+
+void Buffer::copy_from(const Buffer& other) {
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+  glCopyNamedBufferSubData(other.id_, id_, 0, 0, static_cast<GLsizeiptr>(std::min(bytes_, other.bytes_)));
 }
 
 namespace {

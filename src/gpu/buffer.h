@@ -28,7 +28,8 @@ public:
 
   void upload(const void* data, std::size_t bytes, std::size_t offset = 0);
   void download(void* data, std::size_t bytes, std::size_t offset = 0) const;
-  void clear();  // all bytes zero
+  void clear();                         // all bytes zero
+  void copy_from(const Buffer& other);  // other's first bytes() bytes, on the GPU (after shader writes)
   void bind(GLuint binding) const { glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, id_); }
   void bind_uniform(GLuint binding) const { glBindBufferBase(GL_UNIFORM_BUFFER, binding, id_); }
   GLuint id() const { return id_; }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <fstream>
 #include <functional>
@@ -247,36 +248,76 @@ RenderReport setup_report(const Renderer& renderer, const Scene& scene, const gp
   return report;
 }
 
-// The samples per pixel of the next pass after one of `samples` took `seconds`: as many as
-// take about a second, at most twice as many as before and at most 16, so that lanes
-// stay busy (Renderer::set_pass_samples) while progress and Ctrl-C still answer within a
-// pass. The image does not depend on the split.
-int next_pass_samples(int samples, double seconds) {
-  constexpr double kPassSeconds = 1.0;
-  constexpr int kMostPassSamples = 16;
-  const int twice = std::min(2 * samples, kMostPassSamples);
-  if (!(seconds > 0.0)) return twice;
-  return std::clamp(static_cast<int>(samples * kPassSeconds / seconds), 1, twice);
+// How a render splits into passes and tiles. A pass holds as many samples per pixel as
+// take about kPassSeconds (at most twice the last pass's, at most kMostPassSamples): the
+// more samples an invocation traces, the busier its SIMD lanes stay (path regeneration,
+// Renderer::set_pass_samples). A pass is dispatched a tile at a time, tiles of about
+// kTileSeconds (the job's --tile at most), and between tiles the render reports progress
+// and hears a stop; a pass stopped midway is taken back (Renderer::keep_pass_start), so a
+// stop loses at most one pass. The image does not depend on the split.
+constexpr double kPassSeconds = 5.0;
+constexpr double kTileSeconds = 0.5;
+constexpr int kMostPassSamples = 64;
+constexpr int kLeastTile = 32;
+
+struct PassPlan {
+  int samples = 1;  // per pixel
+  int tile = 256;   // tile edge
+};
+
+// The next pass after `last` traced its samples of `pixels` pixels in `seconds`.
+PassPlan next_pass(const PassPlan& last, double pixels, double seconds, int most_tile) {
+  const int twice = std::min(2 * last.samples, kMostPassSamples);
+  if (!(seconds > 0.0) || !(pixels > 0.0)) return {twice, last.tile};
+  const double per_sample = seconds / (pixels * last.samples);  // one pixel's sample
+  PassPlan next;
+  next.samples = std::clamp(static_cast<int>(kPassSeconds / (per_sample * pixels)), 1, twice);
+  const double edge = std::sqrt(kTileSeconds / (per_sample * next.samples));
+  next.tile = std::clamp(static_cast<int>(edge / 8.0) * 8, std::min(kLeastTile, most_tile), most_tile);
+  return next;
+}
+
+// One pass, a tile at a time; false when `stop` took it back. `tick` gets the share of the
+// pass done after each tile; the pixels traced are added to `pixels`.
+bool render_one_pass(Renderer& renderer, const std::atomic<bool>& stop, const std::function<void(double)>& tick,
+                     double& pixels) {
+  const int tiles = renderer.tiles_per_pass();
+  for (;;) {
+    pixels += static_cast<double>(renderer.tile_pixel_count(renderer.next_tile()));
+    if (renderer.render_tiles(1)) return true;
+    glFinish();
+    tick(static_cast<double>(renderer.next_tile()) / tiles);
+    if (stop.load() && renderer.abandon_pass()) return false;  // adaptive passes cannot: they finish
+  }
 }
 
 // Passes until the samples are done, every pixel has stopped, or `stop`.
 void render_passes(Renderer& renderer, const Scene& scene, const RenderJob& job, const std::atomic<bool>& stop,
                    const ProgressFn& progress, double resumed_seconds, RenderReport& report) {
   const auto start = Clock::now();
-  int pass_samples = 1;
-  while (renderer.samples() < scene.render.spp && !renderer.all_converged() && !stop.load()) {
-    renderer.set_pass_samples(std::min(pass_samples, scene.render.spp - renderer.samples()));
-    const auto pass_start = Clock::now();
-    renderer.render_pass();
-    glFinish();
-    pass_samples = next_pass_samples(renderer.pass_samples(), seconds_since(pass_start));
+  const int spp = scene.render.spp;
+  const auto report_progress = [&](double share) {
     if (progress)
-      progress(renderer.samples(), scene.render.spp, resumed_seconds + seconds_since(start),
+      progress(renderer.samples() + share * renderer.pass_samples(), spp, resumed_seconds + seconds_since(start),
                renderer.counters().rays_hit);
+  };
+  renderer.keep_pass_start(true);
+  PassPlan plan{1, std::max(8, job.tile)};
+  while (renderer.samples() < spp && !renderer.all_converged() && !stop.load()) {
+    renderer.set_tile(plan.tile);
+    renderer.set_pass_samples(std::min(plan.samples, spp - renderer.samples()));
+    const PassPlan pass{renderer.pass_samples(), plan.tile};
+    const auto pass_start = Clock::now();
+    double pixels = 0.0;
+    if (!render_one_pass(renderer, stop, report_progress, pixels)) break;
+    glFinish();
+    plan = next_pass(pass, pixels, seconds_since(pass_start), std::max(8, job.tile));
+    report_progress(0.0);
   }
+  renderer.keep_pass_start(false);
   glFinish();
   report.seconds = resumed_seconds + seconds_since(start);
-  report.interrupted = renderer.samples() < scene.render.spp && !renderer.all_converged();
+  report.interrupted = renderer.samples() < spp && !renderer.all_converged();
   report.spp = renderer.samples();
   fill_adaptive_report(renderer, report);
   report.first_sample = job.first_sample;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "render/group_order.h"
 
 namespace ot {
 
@@ -211,7 +212,27 @@ std::uint64_t Renderer::tile_pixel_count(int i) const {
   return static_cast<std::uint64_t>(r.width) * static_cast<std::uint64_t>(r.height);
 }
 
+void Renderer::save_pass_start() {
+  if (pass_start_.bytes() != accum_.bytes()) pass_start_ = gpu::Buffer("pass-start", accum_.bytes(), nullptr, gl_);
+  pass_start_.copy_from(accum_);
+  read_counters();
+  pass_start_totals_ = totals_;
+}
+
+bool Renderer::abandon_pass() {
+  if (next_tile_ == 0 || !keep_pass_start_ || adaptive_.on()) return false;
+  accum_.copy_from(pass_start_);
+  counters_.clear();  // what the GPU counted since the pass began
+  pending_bound_ = 0;
+  totals_ = pass_start_totals_;
+  next_tile_ = 0;
+  pass_samples_ = requested_pass_samples_;
+  return true;
+}
+
 bool Renderer::render_tiles(int max_tiles) {
+  // A pass of one tile cannot be stopped midway: nothing to keep.
+  if (next_tile_ == 0 && keep_pass_start_ && !adaptive_.on() && tiles_per_pass() > 1) save_pass_start();
   const gpu::Program& program = bind_kernel();
   const std::uint64_t rays_per_pixel =
       (2ull * static_cast<std::uint64_t>(max_depth_) + 2ull) * static_cast<std::uint64_t>(pass_samples());
@@ -228,11 +249,15 @@ bool Renderer::render_tiles(int max_tiles) {
     }
     pending_bound_ += rays_per_pixel * traced;
     if (list) {
+      const auto groups = static_cast<GLuint>((traced + 63) / 64);
       glUniform1ui(program.uniform("u_list_offset"), static_cast<GLuint>(first));
-      glDispatchCompute(static_cast<GLuint>((traced + 63) / 64), 1, 1);
+      glUniform1ui(program.uniform("u_group_stride"), group_stride(groups));
+      glDispatchCompute(groups, 1, 1);
     } else {
+      const auto rows = static_cast<GLuint>((r.height + 7) / 8);
       glUniform2ui(program.uniform("u_tile_origin"), static_cast<GLuint>(r.x), static_cast<GLuint>(r.y));
-      glDispatchCompute(static_cast<GLuint>((r.width + 7) / 8), static_cast<GLuint>((r.height + 7) / 8), 1);
+      glUniform1ui(program.uniform("u_group_stride"), group_stride(rows));
+      glDispatchCompute(static_cast<GLuint>((r.width + 7) / 8), rows, 1);
     }
   }
   if (next_tile_ < tiles_per_pass()) return false;

@@ -78,6 +78,11 @@ public:
   // per pass keep SIMD lanes busier (path regeneration) but make a pass last longer.
   void set_pass_samples(int samples);
   int pass_samples() const;
+  // Passes that can be taken back (not with adaptive sampling): while on, a pass begins by
+  // keeping a copy of the accumulation and the counters, and abandon_pass() returns to them,
+  // so a render stopped within a long pass keeps the image of the passes it finished.
+  void keep_pass_start(bool on) { keep_pass_start_ = on; }
+  bool abandon_pass();  // false where there is nothing to take back or it cannot be
   // Renders up to max_tiles tiles of the current pass; true when that finished the pass.
   // Once adaptive.comp has listed the active pixels, a tile is a chunk of tile x tile of them.
   bool render_tiles(int max_tiles);
@@ -118,7 +123,9 @@ public:
   const AccelStats& accel_stats() const { return accel_.stats; }
   const Accel& accel_data() const { return accel_; }
   const GpuScene& gpu_scene() const { return gpu_scene_; }
-  std::uint64_t gpu_bytes() const { return buffers_.bytes() + accum_.bytes() + counters_.bytes() + ids_.bytes(); }
+  std::uint64_t gpu_bytes() const {
+    return buffers_.bytes() + accum_.bytes() + counters_.bytes() + ids_.bytes() + pass_start_.bytes();
+  }
   const gpu::Buffer& accum_buffer() const { return accum_; }
   bool texel_fetch() const { return buffers_.texel_fetch(); }
   bool sphere_free() const { return buffers_.sphere_free(); }
@@ -128,6 +135,7 @@ private:
   void update_params();
   const gpu::Program& bind_kernel();  // the path tracer, its buffers and this pass's sample index
   void read_counters(bool force = false);
+  void save_pass_start();  // keep_pass_start's copy, at a pass's first tile
   std::size_t pixels() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
   std::uint32_t adaptive_mode() const;  // OT_ADAPTIVE_* of the next pass
   void run_adaptive(bool test);         // adaptive.comp: the test (if asked), then the active list
@@ -140,6 +148,9 @@ private:
   gpu::FrameParams params_{};
   SceneBuffers buffers_;
   gpu::Buffer accum_, counters_, ids_;
+  gpu::Buffer pass_start_;  // the accumulation as the pass in flight found it (keep_pass_start)
+  RenderCounters pass_start_totals_;
+  bool keep_pass_start_ = false;
   bool object_ids_ = false;
   int width_ = 0, height_ = 0, max_depth_ = 0;
   std::uint32_t seed_ = 0;

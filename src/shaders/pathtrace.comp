@@ -42,6 +42,9 @@ layout(std430, binding = OT_BINDING_ACCUM) buffer AccumBuffer { vec4 accum[]; };
 layout(std430, binding = OT_BINDING_IDS) buffer IdBuffer { uint ids[]; };
 
 uniform uvec2 u_tile_origin;
+// Work group i covers row (a chunk of the list: chunk) i * u_group_stride mod their count,
+// so that every run of ids spreads over the tile (render/group_order.h).
+uniform uint u_group_stride;
 // Each invocation traces samples u_sample_index .. u_sample_index + u_sample_count - 1 of
 // its pixel, adding each to the pixel in that order (the same sums for any count).
 uniform uint u_sample_index;
@@ -398,11 +401,13 @@ void add_sample(uint index, uint pixels, uint sample_index, vec3 radiance) {
 
 void main() {
   counters_begin();
-  uvec2 pixel = u_tile_origin + gl_GlobalInvocationID.xy;
+  uint row = (gl_WorkGroupID.y * u_group_stride) % gl_NumWorkGroups.y;
+  uvec2 pixel = u_tile_origin + uvec2(gl_WorkGroupID.x, row) * gl_WorkGroupSize.xy + gl_LocalInvocationID.xy;
   bool inside = pixel.x < params.image_width && pixel.y < params.image_height;
   uint pixels = params.image_width * params.image_height;
   if (u_adaptive == OT_ADAPTIVE_LIST) {
-    uint k = u_list_offset + gl_WorkGroupID.x * 64u + gl_LocalInvocationIndex;
+    uint chunk = (gl_WorkGroupID.x * u_group_stride) % gl_NumWorkGroups.x;
+    uint k = u_list_offset + chunk * 64u + gl_LocalInvocationIndex;
     inside = k < u_list_count;
     uint listed = inside ? ids[3u * pixels + k] : 0u;
     pixel = uvec2(listed % params.image_width, listed / params.image_width);
