@@ -202,3 +202,12 @@ if(NOT OCTRACE_SANITIZE)
     message(WARNING "blender not found: the test of octrace bench --cycles is disabled")
   endif()
 endif()
+# smallpt's estimator (docs/bench/smallpt) and octrace render smallpt's scene alike: their
+# means agree (a wrong scene, camera or image orientation in either fails this).
+if(NOT OCTRACE_SANITIZE)
+  add_test(NAME bench.smallpt_estimator
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/docs/bench/smallpt/smallpt_beside.py
+                   --octrace $<TARGET_FILE:octrace> --width 48 --height 36 --spp 256
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/smallpt-beside --check-agreement 0.05)
+  set_tests_properties(bench.smallpt_estimator PROPERTIES LABELS gpu TIMEOUT 300)
+endif()
