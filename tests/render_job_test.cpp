@@ -343,13 +343,17 @@ TEST(RenderJob, AdaptiveIsDeterministicAndTheSameUnderEitherDispatch) {
 TEST(RenderJob, AdaptiveResumesBitForBit) {
   std::atomic<bool> never{false};
   run_render_job(adaptive_job("ad-whole.pfm", 56, 0.05f, 16), never, nullptr);
-  // Stopped before the first test, and between two tests (after 16 and 32).
+  // Stopped before the first test, and between two tests (after 16 and 32). Passes end at
+  // the tests, so wherever the stop lands (within a pass of several tiles, which is taken
+  // back, or after a pass of one) the checkpoint lies between the same two tests.
   for (int at : {9, 24}) {
     std::atomic<bool> stop{false};
     const std::string part = "ad-part" + std::to_string(at) + ".pfm";
     run_render_job(adaptive_job(part, 56, 0.05f, 16), stop,
-                   [&](int done, int, double, std::uint64_t) { stop = done >= at; });
-    EXPECT_EQ(read_checkpoint(temp(part + ".ckpt")).spp, static_cast<std::uint32_t>(at));
+                   [&](double done, int, double, std::uint64_t) { stop = done >= at; });
+    const std::uint32_t spp = read_checkpoint(temp(part + ".ckpt")).spp;
+    EXPECT_GT(spp, at == 9 ? 0u : 16u);
+    EXPECT_LT(spp, at == 9 ? 16u : 32u);
     RenderJob resume = adaptive_job("ad-resumed.pfm", 56, 0.05f, 16);
     resume.resume = temp(part + ".ckpt");
     run_render_job(resume, never, nullptr);

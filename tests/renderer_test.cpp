@@ -358,13 +358,43 @@ TEST(Render, SamplesPerPassDoNotChangeTheImage) {
     EXPECT_EQ(accumulate({5, 7}), one) << name;
     EXPECT_EQ(one[0].w, 12.0f);
   }
+}
+
+// With adaptive sampling a pass ends at the next test (after min_spp samples, then every
+// 16), so passes of several samples test the pixels at the same counts as passes of one:
+// the same sums, even-sample sums and converged pixels, bit for bit.
+TEST(Render, AdaptivePassesOfSeveralSamplesStopAtEachTest) {
   Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
-  Renderer adaptive(test::gl().info(), s, RendererOptions{});
+  s.render.width = 24;
+  s.render.height = 16;
   AdaptiveSampling a;
-  a.threshold = 0.01f;
-  adaptive.set_adaptive(a);
-  adaptive.set_pass_samples(8);
-  EXPECT_EQ(adaptive.pass_samples(), 1);
+  a.threshold = 0.05f;
+  a.min_spp = 4;
+  struct Result {
+    std::vector<vec4> accum, half;
+    std::vector<std::uint8_t> converged;
+    std::vector<int> passes;
+  };
+  auto render = [&](int per_pass) {
+    Renderer r(test::gl().info(), s, RendererOptions{});
+    r.set_adaptive(a);
+    r.set_pass_samples(per_pass);
+    Result out;
+    while (r.samples() < 44) {
+      out.passes.push_back(r.pass_samples());
+      r.render_pass();
+    }
+    out.accum = r.accumulation();
+    out.half = r.half_accumulation();
+    out.converged = r.converged_flags();
+    return out;
+  };
+  const Result one = render(1), eight = render(8);
+  EXPECT_EQ(eight.passes, (std::vector<int>{4, 8, 8, 8, 8, 8}));
+  EXPECT_EQ(eight.accum, one.accum);
+  EXPECT_EQ(eight.half, one.half);
+  EXPECT_EQ(eight.converged, one.converged);
+  EXPECT_GT(std::count(one.converged.begin(), one.converged.end(), 1), 0);  // some pixels stopped
 }
 
 // Tiles of any edge cover every pixel once, their work groups in the shader's spread order

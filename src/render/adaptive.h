@@ -25,6 +25,10 @@ struct AdaptiveSampling {
   bool on() const { return threshold > 0.0f; }
   // Whether the test runs once `samples` passes are done.
   bool test_after(int samples) const { return on() && samples >= min_spp && (samples - min_spp) % step == 0; }
+  // Passes from `samples` to the next test (at least 1): a pass of several samples stops there.
+  int samples_to_next_test(int samples) const {
+    return samples < min_spp ? min_spp - samples : step - (samples - min_spp) % step;
+  }
   // The error a converged pixel stays under (Cycles' factor of 5 on the threshold).
   float error_limit() const { return 5.0f * threshold; }
 };

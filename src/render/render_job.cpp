@@ -287,7 +287,7 @@ bool render_one_pass(Renderer& renderer, const std::atomic<bool>& stop, const st
     if (renderer.render_tiles(1)) return true;
     glFinish();
     tick(static_cast<double>(renderer.next_tile()) / tiles);
-    if (stop.load() && renderer.abandon_pass()) return false;  // adaptive passes cannot: they finish
+    if (stop.load() && renderer.abandon_pass()) return false;
   }
 }
 

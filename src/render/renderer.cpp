@@ -220,7 +220,7 @@ void Renderer::save_pass_start() {
 }
 
 bool Renderer::abandon_pass() {
-  if (next_tile_ == 0 || !keep_pass_start_ || adaptive_.on()) return false;
+  if (next_tile_ == 0 || !keep_pass_start_) return false;
   accum_.copy_from(pass_start_);
   counters_.clear();  // what the GPU counted since the pass began
   pending_bound_ = 0;
@@ -232,7 +232,7 @@ bool Renderer::abandon_pass() {
 
 bool Renderer::render_tiles(int max_tiles) {
   // A pass of one tile cannot be stopped midway: nothing to keep.
-  if (next_tile_ == 0 && keep_pass_start_ && !adaptive_.on() && tiles_per_pass() > 1) save_pass_start();
+  if (next_tile_ == 0 && keep_pass_start_ && tiles_per_pass() > 1) save_pass_start();
   const gpu::Program& program = bind_kernel();
   const std::uint64_t rays_per_pixel =
       (2ull * static_cast<std::uint64_t>(max_depth_) + 2ull) * static_cast<std::uint64_t>(pass_samples());
@@ -275,7 +275,9 @@ void Renderer::set_pass_samples(int samples) {
   if (next_tile_ == 0) pass_samples_ = requested_pass_samples_;
 }
 
-int Renderer::pass_samples() const { return adaptive_.on() ? 1 : pass_samples_; }
+int Renderer::pass_samples() const {
+  return adaptive_.on() ? std::min(pass_samples_, adaptive_.samples_to_next_test(samples_)) : pass_samples_;
+}
 
 void check_loops_finished(std::uint64_t truncated, const gpu::GlInfo& gl, const char* what) {
   if (truncated == 0) return;

@@ -72,17 +72,18 @@ public:
   void reset();    // forget every sample
   void prepare();  // compiles the kernel now rather than at the first pass
   void render_pass();
-  // Samples per pixel of each pass from the next one on (at least 1; always 1 with adaptive
-  // sampling, which tests between samples). The kernel adds them to the pixel in sample
-  // order, so the image is the same bits for any split of the samples into passes; more
-  // per pass keep SIMD lanes busier (path regeneration) but make a pass last longer.
+  // Samples per pixel of each pass from the next one on (at least 1; with adaptive sampling
+  // a pass ends at the next test). The kernel adds them to the pixel in sample order, so the
+  // image is the same bits for any split of the samples into passes; more per pass keep
+  // SIMD lanes busier (path regeneration) but make a pass last longer.
   void set_pass_samples(int samples);
   int pass_samples() const;
-  // Passes that can be taken back (not with adaptive sampling): while on, a pass begins by
-  // keeping a copy of the accumulation and the counters, and abandon_pass() returns to them,
-  // so a render stopped within a long pass keeps the image of the passes it finished.
+  // Passes that can be taken back: while on, a pass of several tiles begins by keeping a copy
+  // of the accumulation (with adaptive sampling's even-sample sums) and the counters, and
+  // abandon_pass() returns to them, so a render stopped within a long pass keeps the image of
+  // the passes it finished. (Adaptive sampling's flags and list change only between passes.)
   void keep_pass_start(bool on) { keep_pass_start_ = on; }
-  bool abandon_pass();  // false where there is nothing to take back or it cannot be
+  bool abandon_pass();  // false where there is nothing to take back
   // Renders up to max_tiles tiles of the current pass; true when that finished the pass.
   // Once adaptive.comp has listed the active pixels, a tile is a chunk of tile x tile of them.
   bool render_tiles(int max_tiles);
