@@ -40,6 +40,7 @@ add_executable(octrace_cpu_tests
   checkpoint_test.cpp
   adaptive_test.cpp
   group_order_test.cpp
+  pass_plan_test.cpp
   shader_source_test.cpp
   microfacet_test.cpp
   pbr_test.cpp

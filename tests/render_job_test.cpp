@@ -45,26 +45,21 @@ TEST(RenderJob, InterruptedThenResumedEqualsUninterrupted) {
   EXPECT_FALSE(whole.interrupted);
   EXPECT_EQ(whole.spp, 6);
 
-  // Passes grow (1, 2, ... samples: render_job.cpp) and go a tile at a time (6 here): a stop
-  // within the second pass takes it back, leaving the image of the first.
+  // Passes grow (1, 2, ... samples: render/pass_plan.h). A stop within the second pass takes
+  // it back and one after it keeps it: either way the image and checkpoint written are
+  // those of a render of the samples kept.
   RenderJob part = small_job("part.pfm", 6);
-  double stopped_at = 0.0;
-  RenderReport first = run_render_job(part, stop, [&](double done, int, double, std::uint64_t) {
-    if (done > 1.0 && !stop) stopped_at = done;
-    stop = done > 1.0;
-  });
+  RenderReport first = run_render_job(part, stop, [&](double done, int, double, std::uint64_t) { stop = done > 1.0; });
   EXPECT_TRUE(first.interrupted);
-  EXPECT_GT(stopped_at, 1.0);
-  EXPECT_LT(stopped_at, 3.0);
-  EXPECT_EQ(first.spp, 1);
+  EXPECT_TRUE(first.spp == 1 || first.spp == 3) << first.spp;
   ASSERT_TRUE(std::filesystem::exists(temp("part.pfm")));  // the image so far
   Checkpoint partial = read_checkpoint(temp("part.pfm.ckpt"));
-  EXPECT_EQ(partial.spp, 1u);
-  run_render_job(small_job("one.pfm", 1), never, nullptr);
-  Checkpoint one = read_checkpoint(temp("one.pfm.ckpt"));
-  EXPECT_EQ(partial.accum, one.accum);
-  EXPECT_EQ(partial.rays, one.rays);
-  EXPECT_EQ(read_pfm(temp("part.pfm")).pixels, read_pfm(temp("one.pfm")).pixels);
+  EXPECT_EQ(partial.spp, static_cast<std::uint32_t>(first.spp));
+  run_render_job(small_job("kept.pfm", first.spp), never, nullptr);
+  Checkpoint kept = read_checkpoint(temp("kept.pfm.ckpt"));
+  EXPECT_EQ(partial.accum, kept.accum);
+  EXPECT_EQ(partial.rays, kept.rays);
+  EXPECT_EQ(read_pfm(temp("part.pfm")).pixels, read_pfm(temp("kept.pfm")).pixels);
 
   RenderJob resume = small_job("resumed.pfm", 6);
   resume.resume = temp("part.pfm.ckpt");

@@ -397,6 +397,36 @@ TEST(Render, AdaptivePassesOfSeveralSamplesStopAtEachTest) {
   EXPECT_GT(std::count(one.converged.begin(), one.converged.end(), 1), 0);  // some pixels stopped
 }
 
+// A pass stopped midway is taken back (Renderer::keep_pass_start): the accumulation,
+// samples and ray counts are those of the passes before it, and the passes after it give
+// the same bits as if it had never begun.
+TEST(Render, AnAbandonedPassLeavesThePassesBefore) {
+  Scene s = load_scene(std::string(OCTRACE_SCENE_DIR) + "/cornell-bunny.json");
+  s.render.width = 40;
+  s.render.height = 30;
+  RendererOptions options;
+  options.tile = 16;  // 6 tiles a pass
+  Renderer r(test::gl().info(), s, options), plain(test::gl().info(), s, options);
+  r.keep_pass_start(true);
+  EXPECT_FALSE(r.abandon_pass());  // nothing begun
+  for (Renderer* x : {&r, &plain}) x->render_pass();
+  const std::vector<vec4> one = r.accumulation();
+  const RenderCounters counted = r.counters();
+  r.set_pass_samples(3);
+  EXPECT_FALSE(r.render_tiles(2));
+  EXPECT_TRUE(r.abandon_pass());
+  EXPECT_EQ(r.samples(), 1);
+  EXPECT_EQ(r.next_tile(), 0);
+  EXPECT_EQ(r.accumulation(), one);
+  EXPECT_EQ(r.counters().rays, counted.rays);
+  r.render_pass();
+  plain.set_pass_samples(3);
+  plain.render_pass();
+  EXPECT_EQ(r.samples(), 4);
+  EXPECT_EQ(r.accumulation(), plain.accumulation());
+  EXPECT_EQ(r.counters().rays, plain.counters().rays);
+}
+
 // Tiles of any edge cover every pixel once, their work groups in the shader's spread order
 // (render/group_order.h): the accumulation is the same bits with one dispatch of many rows
 // of work groups, with dispatches of three rows and with dispatches of one.

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <exception>
 #include <fstream>
 #include <functional>
@@ -17,6 +16,7 @@
 #include "core/file.h"
 #include "gpu/context.h"
 #include "render/checkpoint.h"
+#include "render/pass_plan.h"
 #include "scene/scene.h"
 
 namespace ot {
@@ -248,43 +248,16 @@ RenderReport setup_report(const Renderer& renderer, const Scene& scene, const gp
   return report;
 }
 
-// How a render splits into passes and tiles. A pass holds as many samples per pixel as
-// take about kPassSeconds (at most twice the last pass's, at most kMostPassSamples): the
-// more samples an invocation traces, the busier its SIMD lanes stay (path regeneration,
-// Renderer::set_pass_samples). A pass is dispatched a tile at a time, tiles of about
-// kTileSeconds (the job's --tile at most), and between tiles the render reports progress
-// and hears a stop; a pass stopped midway is taken back (Renderer::keep_pass_start), so a
-// stop loses at most one pass. The image does not depend on the split.
-constexpr double kPassSeconds = 5.0;
-constexpr double kTileSeconds = 0.5;
-constexpr int kMostPassSamples = 64;
-constexpr int kLeastTile = 32;
-
-struct PassPlan {
-  int samples = 1;  // per pixel
-  int tile = 256;   // tile edge
-};
-
-// The next pass after `last` traced its samples of `pixels` pixels in `seconds`.
-PassPlan next_pass(const PassPlan& last, double pixels, double seconds, int most_tile) {
-  const int twice = std::min(2 * last.samples, kMostPassSamples);
-  if (!(seconds > 0.0) || !(pixels > 0.0)) return {twice, last.tile};
-  const double per_sample = seconds / (pixels * last.samples);  // one pixel's sample
-  PassPlan next;
-  next.samples = std::clamp(static_cast<int>(kPassSeconds / (per_sample * pixels)), 1, twice);
-  const double edge = std::sqrt(kTileSeconds / (per_sample * next.samples));
-  next.tile = std::clamp(static_cast<int>(edge / 8.0) * 8, std::min(kLeastTile, most_tile), most_tile);
-  return next;
-}
-
-// One pass, a tile at a time; false when `stop` took it back. `tick` gets the share of the
-// pass done after each tile; the pixels traced are added to `pixels`.
-bool render_one_pass(Renderer& renderer, const std::atomic<bool>& stop, const std::function<void(double)>& tick,
-                     double& pixels) {
+// One pass, a batch of tiles at a time (render/pass_plan.h); false when `stop` took it
+// back (Renderer::keep_pass_start), so a stop loses at most one pass. `tick` gets the share
+// of the pass done after each batch; the pixels traced are added to `pixels`.
+bool render_one_pass(Renderer& renderer, int batch, const std::atomic<bool>& stop,
+                     const std::function<void(double)>& tick, double& pixels) {
   const int tiles = renderer.tiles_per_pass();
   for (;;) {
-    pixels += static_cast<double>(renderer.tile_pixel_count(renderer.next_tile()));
-    if (renderer.render_tiles(1)) return true;
+    const int first = renderer.next_tile(), end = std::min(first + batch, tiles);
+    for (int i = first; i < end; ++i) pixels += static_cast<double>(renderer.tile_pixel_count(i));
+    if (renderer.render_tiles(batch)) return true;
     glFinish();
     tick(static_cast<double>(renderer.next_tile()) / tiles);
     if (stop.load() && renderer.abandon_pass()) return false;
@@ -302,14 +275,14 @@ void render_passes(Renderer& renderer, const Scene& scene, const RenderJob& job,
                renderer.counters().rays_hit);
   };
   renderer.keep_pass_start(true);
-  PassPlan plan{1, std::max(8, job.tile)};
+  PassPlan plan{1, std::max(8, job.tile), 1};
   while (renderer.samples() < spp && !renderer.all_converged() && !stop.load()) {
     renderer.set_tile(plan.tile);
     renderer.set_pass_samples(std::min(plan.samples, spp - renderer.samples()));
-    const PassPlan pass{renderer.pass_samples(), plan.tile};
+    const PassPlan pass{renderer.pass_samples(), plan.tile, plan.batch};
     const auto pass_start = Clock::now();
     double pixels = 0.0;
-    if (!render_one_pass(renderer, stop, report_progress, pixels)) break;
+    if (!render_one_pass(renderer, plan.batch, stop, report_progress, pixels)) break;
     glFinish();
     plan = next_pass(pass, pixels, seconds_since(pass_start), std::max(8, job.tile));
     report_progress(0.0);
