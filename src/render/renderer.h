@@ -1,5 +1,6 @@
 // Renderer: progressive path tracing of a Scene on the GPU. Each pass adds pass_samples()
-// samples per pixel (1 unless set), dispatched tile by tile so that no single dispatch runs long; the accumulation
+// samples per pixel (1 unless set), dispatched tile by tile so that no single dispatch runs
+// long, a tile's work groups in a lattice order (render/group_order.h); the accumulation
 // buffer holds per pixel the sum of samples and their count. Counters of rays traced and
 // rays that hit are summed on the GPU and read back before they could overflow. With
 // adaptive sampling (render/adaptive.h) the buffer also sums each pixel's even samples,
