@@ -70,11 +70,11 @@ struct RenderReport {
   double rays_per_second() const { return seconds > 0.0 ? static_cast<double>(counters.rays_hit) / seconds : 0.0; }
 };
 
-// Called after each tile: samples per pixel done (with the share of the pass in flight),
-// samples wanted, seconds so far, rays hit so far.
+// Called after each batch of tiles (render/pass_plan.h): samples per pixel done (with the
+// share of the pass in flight), samples wanted, seconds so far, rays hit so far.
 using ProgressFn = std::function<void(double done, int total, double seconds, std::uint64_t rays_hit)>;
 
-// Throws ot::Error on bad input. `stop` is polled between tiles; a pass it stops midway is
+// Throws ot::Error on bad input. `stop` is polled between batches; a pass it stops midway is
 // taken back, so the image written is that of the passes finished.
 RenderReport run_render_job(const RenderJob& job, const std::atomic<bool>& stop, const ProgressFn& progress);
 

@@ -23,16 +23,12 @@ import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
+sys.path.insert(0, str(HERE.parent))
+import adaptive_bound  # noqa: E402  (docs/bench/adaptive_bound.py: its PFM reader)
 
 
 def read_pfm(path):
-    with open(path, "rb") as f:
-        if f.readline().strip() != b"PF":
-            raise SystemExit(f"{path}: not a colour PFM")
-        w, h = map(int, f.readline().split())
-        scale = float(f.readline())
-        data = np.frombuffer(f.read(), dtype="<f4" if scale < 0 else ">f4")
-    return data.reshape(h, w, 3)[::-1].astype(np.float64)  # top row first
+    return adaptive_bound.read_pfm(path).astype(np.float64)  # top row first
 
 
 def block_agreement(a, b, block=8):
